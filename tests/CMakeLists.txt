@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# railval_add_test(<name> SOURCES ... DEPS ...): one GoogleTest executable,
+# its tests discovered at ctest time (no test binary runs during the build).
+function(railval_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main railval_build_flags)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "RAILVAL_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endfunction()
+
+foreach(suite acquisition calibration assessment datasets apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
