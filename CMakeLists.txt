@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(railval VERSION 0.1.0 LANGUAGES CXX)
+project(railval VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes with the C compiler
 
 # railval: on-track test processing and train-dynamics model validation.
 # Modules are one library each (railval::<module>); see docs/ and
