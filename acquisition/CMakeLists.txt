@@ -6,6 +6,7 @@ railval_add_module(acquisition
     src/csv_table.cpp
     src/hdf5_record_io.cpp
     src/input_error.cpp
+    src/line_input.cpp
     src/number_format.cpp
     src/progress.cpp
     src/record.cpp
@@ -14,3 +15,8 @@ railval_add_module(acquisition
 target_include_directories(railval_acquisition PRIVATE ${FCCP_INCLUDE_DIR} ${FAST_FLOAT_INCLUDE_DIR}
   ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(railval_acquisition PRIVATE ${HDF5_C_LIBRARIES})
+# GCC 12 at -O3 reports a false -Wrestrict inside std::string concatenation
+# (GCC bug 105651) in channel_names.cpp; silence it for that file only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/channel_names.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
+endif()

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -24,6 +25,8 @@ struct DemoOptions {
   fs::path out_dir = "out/demo";
   // Static axle load of the sample's empty C70-class wagon (datasets/sample/README.md).
   double static_axle_load_kN = 63.2;
+  // The sample starts with the wheelsets lifted for 2 s (P = Q = 0): re-zero there.
+  std::pair<double, double> zero_from_s{0.0, 1.9};
 };
 
 fs::path require_file(const fs::path& path) {
@@ -52,8 +55,9 @@ void run_demo(const DemoOptions& options) {
   fmt::print("{}\n", fit.brief());
 
   fmt::print("2/3 convert {} -> {}\n", record.string(), forces_path.string());
-  const auto converted =
-      calibration::convert_record(record, cal, calibration::ConvertOptions{}, forces_path);
+  calibration::ConvertOptions convert;
+  convert.zero_from_s = options.zero_from_s;
+  const auto converted = calibration::convert_record(record, cal, convert, forces_path);
   fmt::print("{}\n", converted.brief());
 
   fmt::print("3/3 assess {} -> {}\n", forces_path.string(), indices_path.string());
@@ -63,13 +67,7 @@ void run_demo(const DemoOptions& options) {
   const auto result = assessment::assess_file(forces_path, assess);
   assessment::write_indices(result, indices_path);
 
-  fmt::print("\n{:<6} {:<26} {:>9} {:>9}  {:<10} {}\n", "item", "index", "value", "limit",
-             "verdict", "section");
-  for (const auto& row : result.rows) {
-    fmt::print("{:<6} {:<26} {:>9.3f} {:>9}  {:<10} {}\n", row.item, row.index, row.value,
-               row.limit ? fmt::format("{:.3f}", *row.limit) : std::string("-"), row.verdict,
-               row.section);
-  }
+  fmt::print("\n{}", result.format_table());
   fmt::print("\nwritten: {} {} {}\n", cal_path.string(), forces_path.string(),
              indices_path.string());
 }

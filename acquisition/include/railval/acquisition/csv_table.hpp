@@ -14,6 +14,10 @@
 
 namespace railval::acquisition {
 
+namespace detail {
+class LineInput;  // private line source (src/line_input.hpp)
+}
+
 class CsvTable {
  public:
   // Reads the whole file; throws InputError for a missing/empty file, an
@@ -41,6 +45,9 @@ class CsvTable {
   std::optional<double> optional_number(std::size_t row, std::size_t column) const;
 
  private:
+  // Shared by read() and parse(): header, rows and checks from any line source.
+  static CsvTable from_lines(detail::LineInput& input);
+
   std::string name_;
   std::vector<std::string> columns_;
   std::vector<std::vector<std::string>> fields_;

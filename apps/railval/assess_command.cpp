@@ -1,0 +1,82 @@
+// `railval assess`: standard indices of a force record (docs/formats/assessment.md).
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "railval/assessment/assess.hpp"
+#include "railval/assessment/standard_profile.hpp"
+#include "railval/commands.hpp"
+
+namespace railval::app {
+namespace {
+
+struct AssessCommandOptions {
+  std::string forces;
+  std::string output;
+  std::string sections;
+  std::string profile_file;
+  std::string vehicle_class = "freight";
+  assessment::AssessOptions assess;
+};
+
+void run_assess(const AssessCommandOptions& cli) {
+  assessment::AssessOptions options = cli.assess;
+  if (!cli.sections.empty()) options.sections = cli.sections;
+  if (!cli.profile_file.empty()) options.profile_file = cli.profile_file;
+  options.vehicle_class = cli.vehicle_class == "passenger" ? assessment::VehicleClass::kPassenger
+                                                           : assessment::VehicleClass::kFreight;
+  const assessment::AssessmentResult result = assessment::assess_file(cli.forces, options);
+  const std::filesystem::path output(cli.output);
+  if (output.has_parent_path()) std::filesystem::create_directories(output.parent_path());
+  assessment::write_indices(result, output);
+  fmt::print("{} ({}), {} samples at {:.6g} Hz\n{}", result.profile.name, result.profile.title,
+             result.samples, result.sample_rate_hz, result.format_table());
+  fmt::print("written: {} {}\n", cli.output, assessment::settings_path_for(cli.output).string());
+}
+
+}  // namespace
+
+void add_assess_command(CLI::App& app) {
+  auto cli = std::make_shared<AssessCommandOptions>();
+  std::string names;
+  for (const std::string& name : assessment::builtin_profile_names()) {
+    if (!names.empty()) names.append(", ");
+    names.append(name);
+  }
+  CLI::App* sub = app.add_subcommand(
+      "assess",
+      "Running-safety and ride indices of a force record (Q/P per wheel, wheel load reduction "
+      "rate and axle lateral force per wheelset, Sperling per carbody location) against a "
+      "standard profile; writes INDICES.csv and INDICES.settings.toml");
+  sub->add_option("forces", cli->forces, "force record FORCES.csv or FORCES.h5")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", cli->output, "indices table INDICES.csv (settings beside it)")
+      ->required();
+  sub->add_option("--standard", cli->assess.standard, "standard profile: " + names)
+      ->capture_default_str();
+  sub->add_option("--static-axle-load-kN", cli->assess.static_axle_load_kN,
+                  "static axle load Pst [kN] (Prud'homme H limit, static ΔP reference)")
+      ->required();
+  sub->add_option("--vehicle-class", cli->vehicle_class,
+                  "freight or passenger (Sperling grades, H factor)")
+      ->check(CLI::IsMember({"freight", "passenger"}))
+      ->capture_default_str();
+  sub->add_option("--sections", cli->sections,
+                  "sections CSV start_m,end_m,kind,radius_m for per-section results")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--profile-file", cli->profile_file,
+                  "TOML overriding any subset of the profile's keys")
+      ->check(CLI::ExistingFile);
+  sub->footer(
+      "Example:\n"
+      "  railval assess forces.csv --standard gb5599-1985 --static-axle-load-kN 63.2 \\\n"
+      "      --vehicle-class freight --sections sections.csv -o indices.csv\n"
+      "Columns: item,index,value,unit,limit,verdict,time_s,distance_m,speed_kmh,section,limit2");
+  sub->callback([cli] { run_assess(*cli); });
+}
+
+}  // namespace railval::app

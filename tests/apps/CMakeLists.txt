@@ -1,0 +1,7 @@
+# End-to-end checks of the railval program: exit codes, messages, and that a
+# failed command leaves no output file behind.
+railval_add_test(apps_tests SOURCES cli_test.cpp DEPS fmt::fmt)
+add_dependencies(apps_tests railval)
+target_compile_definitions(apps_tests PRIVATE
+  RAILVAL_EXE="$<TARGET_FILE:railval>"
+  RAILVAL_SAMPLE_DIR="${PROJECT_SOURCE_DIR}/datasets/sample")

@@ -1,0 +1,152 @@
+// Tests that the railval program maps bad input to a clear message and a
+// non-zero exit without leaving output files, and that the demo runs end to end.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+RunResult run(const std::string& args) {
+  const std::string command = fmt::format("'{}' {} 2>&1", RAILVAL_EXE, args);
+  RunResult result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* base = std::getenv("RAILVAL_TEST_TMP");
+    dir_ = fs::path(base ? base : "/tmp") /
+           ("cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  // Files in the test folder other than the inputs we wrote.
+  bool only_inputs_left(std::size_t inputs) const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {})) == inputs;
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, EverySubcommandHasHelpWithAnExample) {
+  for (const char* sub : {"calibrate", "convert", "assess", "demo"}) {
+    const auto r = run(fmt::format("{} --help", sub));
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.output.find("railval " + std::string(sub)), std::string::npos)
+        << sub << " help lacks an example:\n" << r.output;
+  }
+}
+
+TEST_F(CliTest, MissingInputIsRefusedNamingTheFile) {
+  const auto r = run(fmt::format("calibrate '{}' -o '{}'", (dir_ / "nope.csv").string(),
+                                 (dir_ / "cal.toml").string()));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("nope.csv"), std::string::npos) << r.output;
+  EXPECT_TRUE(only_inputs_left(0));
+}
+
+TEST_F(CliTest, NanInARecordIsRefusedNamingRowAndChannelAndLeavesNoOutput) {
+  // A valid calibration first, from the bundled steps.
+  const fs::path cal = dir_ / "cal.toml";
+  ASSERT_EQ(run(fmt::format("calibrate '{}/calibration_steps.csv' -o '{}'", RAILVAL_SAMPLE_DIR,
+                            cal.string()))
+                .exit_code,
+            0);
+  const fs::path record = write("record.csv",
+                                "time_s,W1.L.eps_P,W1.L.eps_Q\n"
+                                "0,1,2\n"
+                                "0.001,nan,2\n");
+  const fs::path out = dir_ / "forces.csv";
+  const auto r = run(fmt::format("convert '{}' --calibration '{}' -o '{}'", record.string(),
+                                 cal.string(), out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("record.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("row 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("W1.L.eps_P"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(only_inputs_left(2));  // cal.toml and record.csv only
+}
+
+TEST_F(CliTest, DegenerateCalibrationIsRefusedNamingTheWheelAndWritesNothing) {
+  // No lateral load at all: Kq and Epq cannot be identified.
+  std::string steps = "wheelset,wheel,P_kN,Q_kN,eps_P,eps_Q\n";
+  for (int i = 0; i < 10; ++i) steps += fmt::format("W1,L,{},0,{},{}\n", 10 * i, 0.7 * 10 * i, 0.1 * i);
+  const fs::path in = write("steps.csv", steps);
+  const fs::path out = dir_ / "cal.toml";
+  const auto r = run(fmt::format("calibrate '{}' -o '{}'", in.string(), out.string()));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("W1.L"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliTest, UnknownStandardIsRefusedListingTheKnownOnes) {
+  const fs::path forces = write("forces.csv",
+                                "time_s,W1.L.P_kN,W1.L.Q_kN,W1.R.P_kN,W1.R.Q_kN\n"
+                                "0,30,1,30,1\n0.01,31,2,29,0\n");
+  const fs::path out = dir_ / "indices.csv";
+  const auto r = run(fmt::format("assess '{}' --standard gb9999 --static-axle-load-kN 63.2 -o '{}'",
+                                 forces.string(), out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("gb5599-1985"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliTest, UnknownRecordExtensionIsRefused) {
+  const fs::path cal = dir_ / "cal.toml";
+  ASSERT_EQ(run(fmt::format("calibrate '{}/calibration_steps.csv' -o '{}'", RAILVAL_SAMPLE_DIR,
+                            cal.string()))
+                .exit_code,
+            0);
+  const fs::path record = write("record.txt", "time_s\n0\n");
+  const auto r = run(fmt::format("convert '{}' --calibration '{}' -o '{}'", record.string(),
+                                 cal.string(), (dir_ / "f.csv").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("record.txt"), std::string::npos) << r.output;
+}
+
+// The demo's three steps on the bundled data: every output exists and the
+// indices table has the columns the issue fixes.
+TEST_F(CliTest, DemoWritesCalibrationForcesAndIndices) {
+  const auto r = run(fmt::format("demo --out '{}'", dir_.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name :
+       {"calibration.toml", "forces.csv", "indices.csv", "indices.settings.toml"}) {
+    EXPECT_TRUE(fs::exists(dir_ / name)) << name;
+  }
+  std::ifstream indices(dir_ / "indices.csv");
+  std::string header;
+  std::getline(indices, header);
+  EXPECT_EQ(header.rfind("item,index,value,unit,limit,verdict,time_s,distance_m,speed_kmh,section", 0),
+            0u)
+      << header;
+}
+
+}  // namespace

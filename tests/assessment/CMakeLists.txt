@@ -1,0 +1,12 @@
+railval_add_test(assessment_tests
+  SOURCES
+    assess_test.cpp
+    filters_test.cpp
+    indices_output_test.cpp
+    percentile_test.cpp
+    safety_indices_test.cpp
+    sections_test.cpp
+    sliding_window_test.cpp
+    sperling_test.cpp
+    standard_profile_test.cpp
+  DEPS railval::assessment)

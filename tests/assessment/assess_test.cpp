@@ -1,0 +1,319 @@
+#include "railval/assessment/assess.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/record_io.hpp"
+#include "railval/assessment/sperling.hpp"
+#include "test_support.hpp"
+
+namespace railval::assessment {
+namespace {
+
+using acquisition::Record;
+using testing::add_signal;
+using testing::bump;
+using testing::make_record;
+
+constexpr double kFs = 500;      // [Hz]
+constexpr double kSpeed = 19.7;  // [m/s]
+constexpr double kD0 = 100.013;  // [m]
+
+const IndexRow& row(const AssessmentResult& r, const std::string& item, const std::string& index,
+                    const std::string& section = "") {
+  for (const IndexRow& x : r.rows) {
+    if (x.item == item && x.index == index && x.section == section) return x;
+  }
+  throw std::runtime_error("no row " + item + " " + index + " " + section);
+}
+
+AssessOptions options(const std::string& standard = "gb5599-1985") {
+  AssessOptions o;
+  o.standard = standard;
+  o.static_axle_load_kN = 63.2;
+  return o;
+}
+
+// One wheelset with known extremes (kN): W1.L Q/P peaks at 40/50 = 0.8 at
+// t = 1.5 s; W1.R Q/P 0.2; ΔP/P̄ peaks at 20/50 = 0.4 at t = 2.5 s; H = QL - QR
+// peaks at 30 kN at t = 1.5 s. Bumps have sigma = 0.1 s (spectrum below 5 Hz),
+// so the 50 Hz low-pass changes the peaks by < 1e-9 relative.
+Record wheelset_record(bool with_distance) {
+  Record r = make_record(kFs, 4.0, with_distance, kSpeed, kD0);
+  add_signal(r, "W1.L.P_kN", "kN", [](double t) { return 50 + 20 * bump(t, 2.5, 0.1); });
+  add_signal(r, "W1.R.P_kN", "kN", [](double t) { return 50 - 20 * bump(t, 2.5, 0.1); });
+  add_signal(r, "W1.L.Q_kN", "kN", [](double t) { return 40 * bump(t, 1.5, 0.1); });
+  add_signal(r, "W1.R.Q_kN", "kN", [](double t) { return 10 * bump(t, 1.5, 0.1); });
+  return r;
+}
+
+// Tests Q/P, ΔP/P̄ and H on constructed signals: values, verdicts, limits and
+// the location (time, distance, speed) of each governing sample.
+// Tolerances: values 1e-6 relative (filter effect < 1e-9 plus the sample
+// grid, which contains the exact peak times); locations exact to rounding.
+TEST(AssessRecord, ForceIndicesOnConstructedSignalsWithLocations) {
+  const AssessmentResult r = assess_record(wheelset_record(true), options(), {}, "mem");
+  const IndexRow& qp = row(r, "W1.L", "derailment_coefficient");
+  // At t = 1.5: Q 40, P = 50 + 20 bump(1.5; 2.5) = 50 + 20 e^-50.
+  EXPECT_NEAR(qp.value, 40 / (50 + 20 * std::exp(-50.0)), 1e-6);
+  EXPECT_NEAR(*qp.time_s, 1.5, 1e-9);
+  EXPECT_NEAR(*qp.distance_m, kD0 + kSpeed * 1.5, 1e-9);
+  EXPECT_NEAR(*qp.speed_kmh, 3.6 * kSpeed, 1e-9);
+  EXPECT_DOUBLE_EQ(*qp.limit, 1.2);
+  EXPECT_DOUBLE_EQ(*qp.limit2, 1.0);
+  EXPECT_EQ(qp.verdict, "pass");
+  EXPECT_EQ(qp.unit, "-");
+  EXPECT_NEAR(row(r, "W1.R", "derailment_coefficient").value, 0.2, 1e-6);
+  const IndexRow& dp = row(r, "W1", "wheel_load_reduction_rate");
+  EXPECT_NEAR(dp.value, 0.4, 1e-6);
+  EXPECT_NEAR(*dp.time_s, 2.5, 1e-9);
+  EXPECT_EQ(dp.verdict, "pass");
+  const IndexRow& h = row(r, "W1", "axle_lateral_force");
+  EXPECT_NEAR(h.value, 30, 1e-5);
+  EXPECT_NEAR(*h.time_s, 1.5, 1e-9);
+  EXPECT_NEAR(*h.limit, 0.85 * (10 + 63.2 / 3), 1e-12);
+  EXPECT_EQ(h.verdict, "fail");  // 30 kN > 26.4 kN
+  EXPECT_EQ(h.unit, "kN");
+  EXPECT_FALSE(r.all_pass());
+}
+
+// Tests that a record without distance/speed still assesses under
+// gb5599-1985 and leaves distance_m and speed_kmh empty.
+TEST(AssessRecord, WithoutDistanceLeavesLocationFieldsEmpty) {
+  const AssessmentResult r = assess_record(wheelset_record(false), options(), {}, "mem");
+  const IndexRow& qp = row(r, "W1.L", "derailment_coefficient");
+  EXPECT_NEAR(*qp.time_s, 1.5, 1e-9);
+  EXPECT_FALSE(qp.distance_m.has_value());
+  EXPECT_FALSE(qp.speed_kmh.has_value());
+}
+
+// Tests signs with running_direction -1: vehicle L is track right, so the
+// track-frame H changes sign (|H| governs: same value and place), while each
+// wheel's Q/P (Q toward the track centre) is unchanged.
+TEST(AssessRecord, RunningDirectionMinusOneKeepsQpAndMagnitudeOfH) {
+  Record rec = wheelset_record(true);
+  rec.header.running_direction = -1;
+  const AssessmentResult r = assess_record(rec, options(), {}, "mem");
+  EXPECT_EQ(r.running_direction, -1);
+  EXPECT_NEAR(row(r, "W1.L", "derailment_coefficient").value, 0.8, 1e-6);
+  EXPECT_NEAR(row(r, "W1", "axle_lateral_force").value, 30, 1e-5);
+  // The signed track-frame series is checked in safety_indices_test.
+}
+
+// Tests wheel lift: where P < threshold Q/P is not formed (Q/P stays at
+// Q = 0.2 P elsewhere) and a wheel_lift row reports the lifted time. P dips
+// as 50 (1 - bump(t; 3, 0.05)) < 2 kN for |t - 3| < 0.05 sqrt(2 ln(1/0.96))
+// = 0.01428 s, i.e. 0.02857 s; tolerance 2 samples (4 ms) for the sample grid.
+TEST(AssessRecord, WheelLiftIsReportedAndQpNotFormed) {
+  Record r = make_record(kFs, 4.0, true, kSpeed, kD0);
+  auto p = [](double t) { return 50 * (1 - bump(t, 3.0, 0.05)); };
+  add_signal(r, "W2.L.P_kN", "kN", p);
+  add_signal(r, "W2.L.Q_kN", "kN", [&](double t) { return 0.2 * p(t); });
+  add_signal(r, "W2.R.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W2.R.Q_kN", "kN", [](double) { return 5; });
+  AssessOptions o = options();
+  const auto dir = testing::scratch_dir("lift");
+  testing::write_file(dir / "p.toml", "[forces]\nlowpass_hz = 0\n");  // exact dip shape
+  o.profile_file = dir / "p.toml";
+  const AssessmentResult res = assess_record(r, o, {}, "mem");
+  EXPECT_NEAR(row(res, "W2.L", "derailment_coefficient").value, 0.2, 1e-12);
+  const IndexRow& lift = row(res, "W2.L", "wheel_lift");
+  EXPECT_NEAR(lift.value, 0.02857, 0.004);
+  EXPECT_NEAR(*lift.time_s, 3 - 0.01428, 0.004);
+  EXPECT_EQ(lift.unit, "s");
+  EXPECT_EQ(lift.verdict, "n/a");
+  for (const IndexRow& x : res.rows) EXPECT_FALSE(x.item == "W2.R" && x.index == "wheel_lift");
+}
+
+// Tests per-section results: the Q/P bump at distance kD0 + 29.55 m falls in
+// S1, so S1 carries 0.8 and S2 only the base level (W1.L Q is 0 there: Q/P ~ 0).
+TEST(AssessRecord, SectionsSplitResults) {
+  const std::vector<Section> sections{
+      {kD0, kD0 + 40, SectionKind::kStraight, std::nullopt, "S1_straight"},
+      {kD0 + 40, kD0 + 100, SectionKind::kCurve, 600.0, "S2_curve_R600"}};
+  const AssessmentResult r = assess_record(wheelset_record(true), options(), sections, "mem");
+  EXPECT_NEAR(row(r, "W1.L", "derailment_coefficient", "S1_straight").value, 0.8, 1e-6);
+  const IndexRow& s2 = row(r, "W1.L", "derailment_coefficient", "S2_curve_R600");
+  EXPECT_LT(s2.value, 1e-3);
+  EXPECT_GE(*s2.distance_m, kD0 + 40);
+  // ΔP bump at kD0 + 49.25 m lies in S2.
+  EXPECT_NEAR(row(r, "W1", "wheel_load_reduction_rate", "S2_curve_R600").value, 0.4, 1e-6);
+  // One row per item, index and section: 2 wheels + 2 wheelset indices, x 2.
+  EXPECT_EQ(r.rows.size(), 8u);
+}
+
+// Tests the EN 14363 statistic: Q/P rising linearly with distance, Q/P =
+// 0.1 + 0.005 (d - d0); its 2 m sliding means at centres d0 + 1 + 0.5 k
+// (k = 0..K) equal the centre values to within half a sample spacing times
+// the slope (0.005 * 0.0394 / 2 = 1e-4); the 99.85 % percentile of the K+1
+// means is at h = 0.9985 K. Tolerance 2e-4 (the spacing bound, doubled).
+TEST(AssessRecord, En14363PercentileOfTwoMetreSlidingMean) {
+  Record r = make_record(kFs, 4.0, true, kSpeed, kD0);
+  add_signal(r, "W1.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.R.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.L.Q_kN", "kN", [](double t) { return 50 * (0.1 + 0.005 * kSpeed * t); });
+  add_signal(r, "W1.R.Q_kN", "kN", [](double) { return 5; });
+  const AssessmentResult res = assess_record(r, options("en14363"), {}, "mem");
+  const double length = kSpeed * 4.0;
+  const double windows = std::floor((length - 2) / 0.5);  // K
+  const double centre = 1 + 0.5 * (0.9985 * windows);     // [m after d0]
+  const IndexRow& qp = row(res, "W1.L", "derailment_coefficient");
+  EXPECT_NEAR(qp.value, 0.1 + 0.005 * centre, 2e-4);
+  EXPECT_EQ(qp.verdict, "pass");
+  EXPECT_DOUBLE_EQ(*qp.limit, 0.8);
+  // Located at the first window mean at or beyond it: the last window (K).
+  EXPECT_NEAR(*qp.distance_m, kD0 + 1 + 0.5 * windows, 0.04);
+  const IndexRow& dp = row(res, "W1", "wheel_load_reduction_rate");
+  EXPECT_EQ(dp.verdict, "n/a");
+  EXPECT_FALSE(dp.limit.has_value());
+  EXPECT_NEAR(dp.value, 0, 1e-9);
+  for (const IndexRow& x : res.rows) EXPECT_EQ(x.index.rfind("sperling", 0), std::string::npos);
+}
+
+// Tests Sperling through assess_record (gb5599-2019: 5 s windows, Hann,
+// coherent gain): two 5 s windows of a bin-centred 2 Hz lateral sine read
+// the three-line Hann sum (sperling_test), located at the window centres,
+// graded with the freight or passenger table.
+TEST(AssessRecord, SperlingPerCarbodyLocationWithGrades) {
+  Record r = make_record(200, 10.0 - 1.0 / 200, false);
+  add_signal(r, "CB1.acc_y", "m/s^2",
+             [](double t) { return 0.5 * std::sin(2 * std::numbers::pi * 2 * t); });
+  add_signal(r, "CB1.acc_z", "m/s^2", [](double t) {
+    return 0.5 * (1 + 2 * (t > 5)) * std::sin(2 * std::numbers::pi * 2 * t);
+  });
+  AssessOptions o = options("gb5599-2019");
+  const AssessmentResult freight = assess_record(r, o, {}, "mem");
+  ASSERT_EQ(freight.rows.size(), 2u);  // no force channels: Sperling only
+  const IndexRow& lat = row(freight, "CB1", "sperling_lateral");
+  const double closed = sperling_of_sine(0.5, 2, SperlingDirection::kLateral);
+  EXPECT_NEAR(lat.value / closed, 1.0226, 0.002);  // Hann + CG reads 2.26 % high
+  EXPECT_NEAR(*lat.time_s, 2.5, 1e-9);             // first of two equal windows
+  EXPECT_EQ(lat.verdict, "excellent");             // ~3.1 < 3.5
+  EXPECT_DOUBLE_EQ(*lat.limit, 4.25);
+  EXPECT_NEAR(*row(freight, "CB1", "sperling_vertical").time_s, 7.5, 1e-9);  // louder half
+  o.vehicle_class = VehicleClass::kPassenger;
+  EXPECT_EQ(row(assess_record(r, o, {}, "mem"), "CB1", "sperling_lateral").verdict,
+            "fail");  // > 3.0
+}
+
+// Tests that an override file changes the verdict (limit 0.5 < Q/P 0.8).
+TEST(AssessRecord, ProfileFileOverridesLimits) {
+  const auto dir = testing::scratch_dir("override");
+  testing::write_file(dir / "p.toml", "[derailment_coefficient]\nlimit = 0.5\n");
+  AssessOptions o = options();
+  o.profile_file = dir / "p.toml";
+  const AssessmentResult r = assess_record(wheelset_record(true), o, {}, "mem");
+  EXPECT_EQ(row(r, "W1.L", "derailment_coefficient").verdict, "fail");
+  EXPECT_DOUBLE_EQ(*r.profile.derailment.limits.limit, 0.5);
+  testing::write_file(dir / "bad.toml", "[derailment_coefficient]\nlimits = 0.5\n");
+  o.profile_file = dir / "bad.toml";
+  EXPECT_THROW(assess_record(wheelset_record(true), o, {}, "mem"), InputError);
+}
+
+// Tests the file path: the record through acquisition's CSV writer/reader
+// and a sections CSV give the same rows as assess_record on the record.
+TEST(AssessFile, ReadsRecordAndSectionsFiles) {
+  const auto dir = testing::scratch_dir("assess_file");
+  const Record rec = wheelset_record(true);
+  acquisition::write_record(dir / "forces.csv", rec);
+  testing::write_file(
+      dir / "sections.csv",
+      "start_m,end_m,kind,radius_m\n100.013,140.013,straight,\n140.013,200,curve,600\n");
+  AssessOptions o = options();
+  o.sections = dir / "sections.csv";
+  const AssessmentResult r = assess_file(dir / "forces.csv", o);
+  ASSERT_EQ(r.rows.size(), 8u);
+  EXPECT_NEAR(row(r, "W1.L", "derailment_coefficient", "S1_straight").value, 0.8, 1e-6);
+  EXPECT_EQ(r.sections[1].label, "S2_curve_R600");
+  // HDF5 gives the same governing values (both formats round-trip doubles exactly).
+  acquisition::write_record(dir / "forces.h5", rec);
+  const AssessmentResult h5 = assess_file(dir / "forces.h5", o);
+  ASSERT_EQ(h5.rows.size(), r.rows.size());
+  for (std::size_t k = 0; k < r.rows.size(); ++k) EXPECT_EQ(h5.rows[k].value, r.rows[k].value);
+  testing::write_file(dir / "bad_sections.csv", "start_m,end_m,kind,radius_m\n0,10,curve,\n");
+  o.sections = dir / "bad_sections.csv";
+  EXPECT_THROW(assess_file(dir / "forces.csv", o), InputError);
+}
+
+// ---- bad input -------------------------------------------------------------
+
+void expect_input_error(const Record& rec, const AssessOptions& o, const std::vector<Section>& s,
+                        const std::vector<std::string>& fragments) {
+  try {
+    assess_record(rec, o, s, "forces.csv");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    for (const auto& f : fragments)
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+  }
+}
+
+TEST(AssessRecordBadInput, PWithoutQ) {
+  Record r = make_record(kFs, 1.0, true);
+  add_signal(r, "W1.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.R.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.R.Q_kN", "kN", [](double) { return 5; });
+  expect_input_error(r, options(), {}, {"forces.csv", "W1.L.P_kN", "W1.L.Q_kN"});
+}
+
+TEST(AssessRecordBadInput, WheelsetWithOneWheel) {
+  Record r = make_record(kFs, 1.0, true);
+  add_signal(r, "W1.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.L.Q_kN", "kN", [](double) { return 5; });
+  expect_input_error(r, options(), {}, {"W1.R", "both wheels"});
+}
+
+TEST(AssessRecordBadInput, NoForceOrAccelerationChannels) {
+  Record r = make_record(kFs, 1.0, true);
+  add_signal(r, "W1.L.eps_P", "ue", [](double) { return 5; });
+  expect_input_error(r, options(), {}, {"forces.csv", "found none"});
+}
+
+TEST(AssessRecordBadInput, StaticAxleLoadNotPositive) {
+  AssessOptions o = options();
+  o.static_axle_load_kN = 0;
+  EXPECT_NE(o.validate().find("static axle load"), std::string::npos);
+  expect_input_error(wheelset_record(true), o, {}, {"static axle load", "got 0"});
+  o.static_axle_load_kN = -63.2;
+  expect_input_error(wheelset_record(true), o, {}, {"static axle load"});
+}
+
+TEST(AssessRecordBadInput, UnknownStandard) {
+  expect_input_error(wheelset_record(true), options("gb5599"), {},
+                     {"unknown standard 'gb5599'", "gb5599-1985", "gb5599-2019", "en14363"});
+}
+
+TEST(AssessRecordBadInput, SectionsOrSlidingMeanWithoutDistance) {
+  const std::vector<Section> s{{0, 10, SectionKind::kStraight, std::nullopt, "S1_straight"}};
+  expect_input_error(wheelset_record(false), options(), s, {"distance_m", "sections"});
+  expect_input_error(wheelset_record(false), options("en14363"), {},
+                     {"distance_m", "2 m sliding mean"});
+}
+
+TEST(AssessRecordBadInput, NonUniformTime) {
+  Record r = wheelset_record(true);
+  r.column("time_s")[100] += 0.5 / kFs;
+  expect_input_error(r, options(), {}, {"time_s", "uniform"});
+}
+
+TEST(AssessRecordBadInput, RecordShorterThanSperlingWindow) {
+  Record r = make_record(200, 3.0, false);
+  add_signal(r, "CB1.acc_y", "m/s^2", [](double t) { return std::sin(t); });
+  expect_input_error(r, options(), {}, {"CB1.acc_y", "shorter than one Sperling window"});
+}
+
+TEST(AssessRecordBadInput, LowpassAboveNyquist) {
+  Record r = make_record(80, 2.0, false);
+  add_signal(r, "W1.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.R.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.L.Q_kN", "kN", [](double) { return 5; });
+  add_signal(r, "W1.R.Q_kN", "kN", [](double) { return 5; });
+  expect_input_error(r, options(), {}, {"forces.lowpass_hz", "half the sample rate"});
+}
+
+}  // namespace
+}  // namespace railval::assessment

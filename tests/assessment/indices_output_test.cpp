@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "railval/assessment/assess.hpp"
+#include "test_support.hpp"
+
+namespace railval::assessment {
+namespace {
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+AssessmentResult small_result() {
+  AssessmentResult r;
+  r.profile = builtin_profile("gb5599-1985");
+  r.options.static_axle_load_kN = 63.2;
+  r.source_name = "forces.csv";
+  r.sample_rate_hz = 500;
+  r.samples = 1000;
+  r.sections.push_back({0, 40, SectionKind::kCurve, 600.0, "S1_curve_R600"});
+  IndexRow qp;
+  qp.item = "W1.L";
+  qp.index = "derailment_coefficient";
+  qp.value = 0.8;
+  qp.unit = "-";
+  qp.limit = 1.2;
+  qp.limit2 = 1.0;
+  qp.verdict = "pass";
+  qp.time_s = 1.5;
+  qp.distance_m = 29.55;
+  qp.section = "S1_curve_R600";
+  r.rows.push_back(qp);
+  IndexRow empty;
+  empty.item = "CB1";
+  empty.index = "sperling_lateral";
+  empty.unit = "-";
+  empty.verdict = "n/a";
+  empty.section = "S1_curve_R600";
+  r.rows.push_back(empty);
+  return r;
+}
+
+// Tests the exact column set and order, the empty fields for missing
+// values, and the exact round-trip number format.
+TEST(WriteIndices, CsvColumnsAndFields) {
+  const auto dir = testing::scratch_dir("indices_csv");
+  write_indices(small_result(), dir / "INDICES.csv");
+  EXPECT_EQ(read_text(dir / "INDICES.csv"),
+            "item,index,value,unit,limit,verdict,time_s,distance_m,speed_kmh,section,limit2\n"
+            "W1.L,derailment_coefficient,0.8,-,1.2,pass,1.5,29.55,,S1_curve_R600,1\n"
+            "CB1,sperling_lateral,,-,,n/a,,,,S1_curve_R600,\n");
+}
+
+// Tests that the settings echo sits beside the table, holds the run
+// settings, and that its profile part reads back as a profile override
+// reproducing the profile used.
+TEST(WriteIndices, SettingsEchoBesideTheTableRoundTrips) {
+  const auto dir = testing::scratch_dir("indices_settings");
+  const AssessmentResult r = small_result();
+  write_indices(r, dir / "INDICES.csv");
+  ASSERT_EQ(settings_path_for(dir / "INDICES.csv"), dir / "INDICES.settings.toml");
+  toml::table t = toml::parse_file((dir / "INDICES.settings.toml").string());
+  EXPECT_EQ(t["name"].value<std::string>(), "gb5599-1985");
+  EXPECT_EQ(t["run"]["static_axle_load_kN"].value<double>(), 63.2);
+  EXPECT_EQ(t["run"]["vehicle_class"].value<std::string>(), "freight");
+  EXPECT_EQ(t["sperling"]["window_s"].value<double>(), 18.0);
+  EXPECT_EQ(t["run"]["sections"][0]["label"].value<std::string>(), "S1_curve_R600");
+  t.erase("run");
+  StandardProfile p = builtin_profile("en14363");
+  apply_profile_overrides(p, t, "echo");
+  std::ostringstream a, b;
+  a << profile_to_toml(p);
+  b << profile_to_toml(r.profile);
+  EXPECT_EQ(a.str(), b.str());
+}
+
+// Tests that a failure leaves no output: the CSV target is a directory, so
+// its final rename fails after the settings file was placed; both are gone.
+TEST(WriteIndices, FailureLeavesNeitherFile) {
+  const auto dir = testing::scratch_dir("indices_fail");
+  std::filesystem::create_directories(dir / "INDICES.csv" / "occupied");
+  EXPECT_ANY_THROW(write_indices(small_result(), dir / "INDICES.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "INDICES.settings.toml"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename(), "INDICES.csv") << "left behind: " << entry.path();
+  }
+  EXPECT_ANY_THROW(write_indices(small_result(), dir / "missing_dir" / "INDICES.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "missing_dir"));
+}
+
+TEST(AssessmentResult, TableListsRowsAndPassState) {
+  const AssessmentResult r = small_result();
+  const std::string table = r.format_table();
+  EXPECT_NE(table.find("derailment_coefficient"), std::string::npos);
+  EXPECT_NE(table.find("S1_curve_R600"), std::string::npos);
+  EXPECT_TRUE(r.all_pass());
+}
+
+}  // namespace
+}  // namespace railval::assessment

@@ -1,0 +1,17 @@
+railval_add_test(calibration_tests
+  SOURCES
+    allocation_counter.cpp
+    calibration_test.cpp
+    calibration_toml_test.cpp
+    convert_test.cpp
+    fit_test.cpp
+    load_steps_test.cpp
+  DEPS railval::calibration railval::acquisition)
+
+# The calibrate and convert subcommands, built from the app's sources.
+railval_add_test(calibration_cli_tests
+  SOURCES
+    cli_commands_test.cpp
+    ${PROJECT_SOURCE_DIR}/apps/railval/calibrate_command.cpp
+    ${PROJECT_SOURCE_DIR}/apps/railval/convert_command.cpp
+  DEPS railval::calibration railval_cli_support CLI11::CLI11)

@@ -1,0 +1,23 @@
+#include "allocation_counter.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}  // namespace
+
+// Every C++ heap allocation of the test binary, the acquisition readers and
+// writers included (HDF5's own malloc calls are not seen).
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace railval::calibration::testing {
+std::size_t allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
+}  // namespace railval::calibration::testing
