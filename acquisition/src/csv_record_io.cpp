@@ -1,4 +1,4 @@
-// CSV records (docs/formats/record.md): optional "# key = value" metadata
+// CSV records (docs/formats.md): optional "# key = value" metadata
 // lines, a header line of channel names (time_s first), then one row of
 // numbers per sample. Lines come from fccp's io::LineReader (via LineInput);
 // fields are split and parsed here with fast_float, in place, without heap

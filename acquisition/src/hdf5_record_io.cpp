@@ -1,4 +1,4 @@
-// HDF5 records (docs/formats/record.md): one 1-D float64 dataset per channel
+// HDF5 records (docs/formats.md): one 1-D float64 dataset per channel
 // at the root, named by the channel, chunked and extendible, with a string
 // attribute "unit"; record metadata as root attributes. HDF5 1.10 C API.
 

@@ -1,4 +1,4 @@
-// `railval assess`: standard indices of a force record (docs/formats/assessment.md).
+// `railval assess`: standard indices of a force record (docs/formats.md).
 
 #include <fmt/format.h>
 

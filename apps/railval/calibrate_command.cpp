@@ -41,7 +41,7 @@ void add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->footer(
       "Model: eps = S F + eps0, S = [Kp Epq; Eqp Kq] per wheel (and bridge group / angle);\n"
-      "see docs/formats/calibration.md. Nothing is written when a matrix is refused.\n\n"
+      "see docs/formats.md. Nothing is written when a matrix is refused.\n\n"
       "Example:\n"
       "  railval calibrate steps.csv -o cal.toml --strain-unit ue --max-condition 10\n");
   cmd->callback([args] {

@@ -39,7 +39,7 @@ void add_convert_command(CLI::App& app) {
       ->capture_default_str();
   cmd->footer(
       "Reads W<n>.<L|R>.eps_P/eps_Q (group channels .eps_P.<g>, angle channel W<n>.angle_deg),\n"
-      "writes W<n>.<L|R>.P_kN/Q_kN after the other channels; see docs/formats/calibration.md.\n\n"
+      "writes W<n>.<L|R>.P_kN/Q_kN after the other channels; see docs/formats.md.\n\n"
       "Example:\n"
       "  railval convert run42.h5 --calibration cal.toml -o run42_forces.h5 --zero-from 0:5\n");
   cmd->callback([args] {

@@ -1,4 +1,4 @@
-// INDICES.csv and INDICES.settings.toml (docs/formats/assessment.md).
+// INDICES.csv and INDICES.settings.toml (docs/formats.md).
 #include <fmt/format.h>
 
 #include <cmath>

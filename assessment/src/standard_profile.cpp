@@ -13,7 +13,7 @@ namespace railval::assessment {
 namespace {
 
 // Built-in profiles as data, in the profile-file schema. Values from
-// DOMAIN.md §3 (secondary sources) carry "(verify)"; docs/formats/assessment.md
+// DOMAIN.md §3 (secondary sources) carry "(verify)"; docs/formats.md
 // lists the same tables with their sources.
 constexpr std::string_view kGb5599_1985 = R"toml(
 name = "gb5599-1985"

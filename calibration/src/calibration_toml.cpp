@@ -355,7 +355,7 @@ Calibration calibration_from_table(const toml::table& root, const std::string& f
 std::string format_calibration_toml(const Calibration& cal) {
   const std::string& u = cal.strain_unit;
   std::string s;
-  s += "# railval static calibration of instrumented wheelsets (docs/formats/calibration.md)\n";
+  s += "# railval static calibration of instrumented wheelsets (docs/formats.md)\n";
   s += "# eps = S F + eps0, S = [Kp Epq; Eqp Kq], F = [P Q] in kN; F = S^-1 (eps - eps0)\n";
   s += fmt::format("schema = {}\n", toml_string(kCalibrationSchema));
   s += fmt::format("schema_version = {}\n", kCalibrationSchemaVersion);

@@ -21,7 +21,7 @@ TEST(ChannelNames, ParsesWheelChannelsAndRejectsOthers) {
   EXPECT_EQ(wheel_id(2, 'R'), "W2.R");
 }
 
-// Tests the unit implied by each kind of name (docs/formats/record.md).
+// Tests the unit implied by each kind of name (docs/formats.md).
 TEST(ChannelNames, ImpliesUnitsFromNames) {
   EXPECT_EQ(unit_for_channel("time_s", "ue"), "s");
   EXPECT_EQ(unit_for_channel("W1.L.eps_P", "mV/V"), "mV/V");

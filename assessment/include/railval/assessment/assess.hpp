@@ -2,7 +2,7 @@
 // Assessment of a force record (measured or simulated) against a standard
 // profile: derailment coefficient per wheel, wheel load reduction rate and
 // axle lateral force per wheelset, Sperling indices per carbody location,
-// one governing value per item, index and section (docs/formats/assessment.md).
+// one governing value per item, index and section (docs/formats.md).
 //
 //   AssessOptions options;
 //   options.static_axle_load_kN = 63.2;

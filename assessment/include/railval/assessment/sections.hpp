@@ -1,6 +1,6 @@
 #pragma once
 // Track sections for per-section results: CSV `start_m,end_m,kind,radius_m`
-// (docs/formats/assessment.md), distances on the record's distance_m. A
+// (docs/formats.md), distances on the record's distance_m. A
 // sample belongs to a section when start_m <= distance < end_m.
 
 #include <filesystem>

@@ -3,7 +3,7 @@
 // standard (GB/T 5599-1985, GB/T 5599-2019, EN 14363) prescribes for the
 // running-safety and ride indices. A profile is data: the built-in ones are
 // TOML tables compiled into the library (standard_profile.cpp), and a user
-// TOML file may override any subset of their keys (docs/formats/assessment.md).
+// TOML file may override any subset of their keys (docs/formats.md).
 
 #include <toml++/toml.h>
 

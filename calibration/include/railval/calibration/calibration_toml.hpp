@@ -1,6 +1,6 @@
 #pragma once
 // Calibration TOML files (schema "railval-calibration", schema_version 1,
-// docs/formats/calibration.md). Doubles are written in their shortest
+// docs/formats.md). Doubles are written in their shortest
 // round-trip form, so write -> read gives back the same bits.
 
 #include <filesystem>

@@ -1,7 +1,7 @@
 #pragma once
 // Strain record -> force record with a calibration, streamed in blocks.
 //
-// Input channels used (docs/formats/calibration.md):
+// Input channels used (docs/formats.md):
 //   W<n>.<L|R>.eps_P, W<n>.<L|R>.eps_Q            bridges of the wheel's default group
 //   W<n>.<L|R>.eps_P.<g>, W<n>.<L|R>.eps_Q.<g>    bridges of bridge group <g>
 //   W<n>.angle_deg                                 wheel angle [deg], selects per sample

@@ -1,6 +1,6 @@
 #pragma once
 // Static-calibration load steps: one row per applied load on one wheel
-// (docs/formats/calibration.md). CSV columns, in any order:
+// (docs/formats.md). CSV columns, in any order:
 //   wheelset   "W1" or "1" (wheelset number n >= 1, vehicle-fixed, DOMAIN.md §1)
 //   wheel      "L" or "R" (seen from vehicle end 1)
 //   P_kN       applied vertical force [kN], positive upward on the wheel
