@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "railval/acquisition/input_error.hpp"
+
 namespace railval::acquisition {
 
 AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(target)) {
@@ -28,6 +30,27 @@ void AtomicOutput::commit() {
                              ": " + error.message());
   }
   committed_ = true;
+}
+
+void refuse_overwriting_inputs(const std::filesystem::path& output,
+                               std::initializer_list<std::filesystem::path> inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path normal_output = fs::weakly_canonical(output, ec);
+  for (const fs::path& input : inputs) {
+    if (input.empty()) continue;
+    bool same = false;
+    if (fs::exists(output, ec) && fs::exists(input, ec)) {
+      same = fs::equivalent(output, input, ec);
+    } else {
+      same = !normal_output.empty() && normal_output == fs::weakly_canonical(input, ec);
+    }
+    if (same) {
+      throw_input_error({output.string()},
+                        "expected an output other than the input '" + input.string() +
+                            "' (inputs are never overwritten)");
+    }
+  }
 }
 
 }  // namespace railval::acquisition

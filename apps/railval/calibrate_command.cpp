@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/input_error.hpp"
 #include "railval/calibration/calibration_toml.hpp"
 #include "railval/calibration/fit.hpp"
@@ -48,6 +49,7 @@ void add_calibrate_command(CLI::App& app) {
     if (const std::string bad = args->options.validate(); !bad.empty()) {
       throw_input_error({"command line", 0, {}}, bad);
     }
+    acquisition::refuse_overwriting_inputs(args->output, {args->steps});
     const auto steps = calibration::read_load_steps(args->steps);
     calibration::Calibration cal;
     const calibration::FitSummary summary =

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
 #include "railval/acquisition/progress.hpp"
@@ -90,10 +91,7 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
   if (options.block_rows == 0)
     throw std::invalid_argument("convert_record: block_rows must be > 0");
   const std::string file = in.string();
-  std::error_code ec;
-  if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(in, out, ec)) {
-    throw_input_error({out.string(), 0, {}}, "expected an output other than the input record");
-  }
+  acq::refuse_overwriting_inputs(out, {in});
   if (options.zero_from_s && !(options.zero_from_s->first <= options.zero_from_s->second)) {
     throw_input_error({"command line", 0, "--zero-from"},
                       fmt::format("expected T0 <= T1, got {}:{}", options.zero_from_s->first,

@@ -132,6 +132,16 @@ TEST_F(CliTest, UnknownRecordExtensionIsRefused) {
   EXPECT_NE(r.output.find("record.txt"), std::string::npos) << r.output;
 }
 
+TEST_F(CliTest, CalibrateNeverOverwritesItsInput) {
+  const fs::path steps = dir_ / "steps.csv";
+  fs::copy_file(fs::path(RAILVAL_SAMPLE_DIR) / "calibration_steps.csv", steps);
+  const auto before = fs::file_size(steps);
+  const auto r = run(fmt::format("calibrate '{}' -o '{}'", steps.string(), steps.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("never overwritten"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(steps), before);
+}
+
 // The demo's three steps on the bundled data: every output exists and the
 // indices table has the columns the issue fixes.
 TEST_F(CliTest, DemoWritesCalibrationForcesAndIndices) {

@@ -4,6 +4,7 @@
 // output goes through this so a failure leaves no partial file.
 
 #include <filesystem>
+#include <initializer_list>
 
 namespace railval::acquisition {
 
@@ -23,5 +24,11 @@ class AtomicOutput {
   std::filesystem::path temporary_;
   bool committed_ = false;
 };
+
+// Throws InputError naming `output` when it is the same file as one of
+// `inputs` (same inode when both exist, else the same normalised path), so a
+// command never overwrites what it reads.
+void refuse_overwriting_inputs(const std::filesystem::path& output,
+                               std::initializer_list<std::filesystem::path> inputs);
 
 }  // namespace railval::acquisition
