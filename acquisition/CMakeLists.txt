@@ -20,3 +20,9 @@ target_link_libraries(railval_acquisition PRIVATE ${HDF5_C_LIBRARIES})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/channel_names.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 endif()
+
+# Short example: write a record to HDF5 in blocks and read it back.
+if(NOT RAILVAL_FUZZ)
+  add_executable(acquisition_example examples/record_example.cpp)
+  target_link_libraries(acquisition_example PRIVATE railval::acquisition railval_build_flags)
+endif()
