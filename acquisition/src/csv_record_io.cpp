@@ -45,6 +45,7 @@ class CsvRecordReader final : public RecordReader {
   const std::filesystem::path& path() const override { return path_; }
   std::uint64_t rows_read() const override { return rows_read_; }
   std::optional<std::uint64_t> total_rows() const override { return std::nullopt; }
+  std::int64_t header_row() const override { return header_row_; }
   double progress() const override {
     if (input_->size() == 0) return 1.0;
     return std::min(
@@ -131,6 +132,7 @@ class CsvRecordReader final : public RecordReader {
         header_.attributes.emplace(std::string(key), std::string(value));
       }
     }
+    header_row_ = input_->line_number();
     read_channel_names(line);
 
     bool has_strain = false;
@@ -252,6 +254,7 @@ class CsvRecordReader final : public RecordReader {
   std::uint64_t rows_read_ = 0;
   double last_time_ = -std::numeric_limits<double>::infinity();
   std::int64_t last_time_line_ = 0;
+  std::int64_t header_row_ = 0;
 };
 
 struct FileCloser {

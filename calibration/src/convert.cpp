@@ -102,6 +102,7 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
   read_options.block_rows = options.block_rows;
   std::unique_ptr<acq::RecordReader> reader = acq::open_record(in, read_options);
   const acq::RecordHeader& header = reader->header();
+  const std::int64_t header_row = reader->header_row();  // for messages about channels
 
   // --- Sort the record's channels into bridge pairs and pass-through.
   std::map<std::tuple<int, char, std::string>, BridgePair> pairs;
@@ -121,14 +122,14 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
     (wc->quantity == "eps_P" ? p.in_P : p.in_Q) = c;
   }
   if (pairs.empty()) {
-    throw_input_error({file, 0, {}},
+    throw_input_error({file, header_row, {}},
                       "expected strain channels W<n>.<L|R>.eps_P and .eps_Q, got none");
   }
   const BridgePair& first_pair = pairs.begin()->second;
   const std::string& first_strain =
       header.channels[first_pair.in_P ? *first_pair.in_P : *first_pair.in_Q].name;
   if (header.strain_unit != cal.strain_unit) {
-    throw_input_error({file, 0, first_strain},
+    throw_input_error({file, header_row, first_strain},
                       fmt::format("unit mismatch: expected strain unit '{}' (the calibration's), "
                                   "got '{}'",
                                   cal.strain_unit, header.strain_unit));
@@ -150,7 +151,7 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
     const std::string name_P = acq::wheel_channel_name(p.wheelset, p.side, "eps_P", p.group);
     const std::string name_Q = acq::wheel_channel_name(p.wheelset, p.side, "eps_Q", p.group);
     if (!p.in_P || !p.in_Q) {
-      throw_input_error({file, 0, p.in_P ? name_Q : name_P},
+      throw_input_error({file, header_row, p.in_P ? name_Q : name_P},
                         fmt::format("missing channel: expected {} beside {}",
                                     p.in_P ? name_Q : name_P, p.in_P ? name_P : name_Q));
     }
@@ -162,7 +163,7 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
       // Calibration gets the same check here.
       const std::string why = checked_inverse(m, cal.options.max_condition, inv, condition);
       if (!why.empty()) {
-        throw_input_error({file, 0, name_P},
+        throw_input_error({file, header_row, name_P},
                           "calibration matrix " + m.label() + " is not usable: " + why);
       }
       Inverse x;
@@ -178,7 +179,7 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
         const std::string angle = fmt::format("W{}.angle_deg", p.wheelset);
         p.in_angle = header.find(angle);
         if (!p.in_angle) {
-          throw_input_error({file, 0, angle},
+          throw_input_error({file, header_row, angle},
                             fmt::format("missing channel: expected {} to select the "
                                         "angle-dependent matrices of {}",
                                         angle, m.label()));
@@ -187,7 +188,7 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
     }
     if (p.inverses.empty()) {
       throw_input_error(
-          {file, 0, name_P},
+          {file, header_row, name_P},
           fmt::format("strain channel with no calibration: expected a matrix for {}{} in the "
                       "calibration, got none (calibrated: {})",
                       acq::wheel_id(p.wheelset, p.side), p.group.empty() ? "" : " group " + p.group,
@@ -196,7 +197,7 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
     for (const char* q : {"P_kN", "Q_kN"}) {
       const std::string force = acq::wheel_channel_name(p.wheelset, p.side, q, p.group);
       if (header.has(force)) {
-        throw_input_error({file, 0, force},
+        throw_input_error({file, header_row, force},
                           "expected no force channel in a strain record (it would be "
                           "overwritten), got " +
                               force);

@@ -343,7 +343,8 @@ TEST(ConvertRecord, RefusesMissingEpsQ) {
   }
   acq::write_record(dir / "strain.csv", record);
   expect_refused(dir / "strain.csv", calibrate(kTwoWheels), {},
-                 {"strain.csv", "W1.R.eps_Q", "missing channel"});
+                 {"strain.csv", "W1.R.eps_Q", "missing channel",
+                  "row 5"});  // the header line, after four metadata lines
 }
 
 // Tests that a read error after blocks were already written leaves no output

@@ -45,6 +45,9 @@ class RecordReader {
   virtual std::optional<std::uint64_t> total_rows() const = 0;
   // Fraction of the input consumed in [0, 1], for progress display.
   virtual double progress() const = 0;
+  // 1-based file line of the channel-name header, for messages about the
+  // channels (CSV); 0 where the format has no such line (HDF5).
+  virtual std::int64_t header_row() const { return 0; }
 };
 
 class RecordWriter {
