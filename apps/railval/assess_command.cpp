@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "railval/acquisition/atomic_output.hpp"
 #include "railval/assessment/assess.hpp"
 #include "railval/assessment/standard_profile.hpp"
 #include "railval/commands.hpp"
@@ -24,12 +25,19 @@ struct AssessCommandOptions {
 
 void run_assess(const AssessCommandOptions& cli) {
   assessment::AssessOptions options = cli.assess;
+  options.progress = true;  // shown only when stderr is a terminal
   if (!cli.sections.empty()) options.sections = cli.sections;
   if (!cli.profile_file.empty()) options.profile_file = cli.profile_file;
   options.vehicle_class = cli.vehicle_class == "passenger" ? assessment::VehicleClass::kPassenger
                                                            : assessment::VehicleClass::kFreight;
-  const assessment::AssessmentResult result = assessment::assess_file(cli.forces, options);
   const std::filesystem::path output(cli.output);
+  // Before reading a long record: never write over an input.
+  for (const std::filesystem::path& target : {output, assessment::settings_path_for(output)}) {
+    acquisition::refuse_overwriting_inputs(
+        target, {std::filesystem::path(cli.forces), std::filesystem::path(cli.sections),
+                 std::filesystem::path(cli.profile_file)});
+  }
+  const assessment::AssessmentResult result = assessment::assess_file(cli.forces, options);
   if (output.has_parent_path()) std::filesystem::create_directories(output.parent_path());
   assessment::write_indices(result, output);
   fmt::print("{} ({}), {} samples at {:.6g} Hz\n{}", result.profile.name, result.profile.title,
@@ -68,6 +76,10 @@ void add_assess_command(CLI::App& app) {
   sub->add_option("--sections", cli->sections,
                   "sections CSV start_m,end_m,kind,radius_m for per-section results")
       ->check(CLI::ExistingFile);
+  sub->add_option("--block-rows", cli->assess.block_rows,
+                  "rows per streamed block (memory does not grow with the record)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 24))
+      ->capture_default_str();
   sub->add_option("--profile-file", cli->profile_file,
                   "TOML overriding any subset of the profile's keys")
       ->check(CLI::ExistingFile);

@@ -2,24 +2,40 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <memory>
 #include <span>
 #include <stdexcept>
 
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/progress.hpp"
 #include "railval/acquisition/record_io.hpp"
 #include "railval/assessment/filters.hpp"
 #include "railval/assessment/safety_indices.hpp"
-#include "railval/assessment/sliding_window.hpp"
 #include "railval/assessment/sperling.hpp"
+
+// The assessment runs as a stream over the record (docs/formats.md,
+// "Memory"): rows arrive in blocks, each processed channel (a filtered force
+// or acceleration, or a raw time/distance/speed column) goes through its own
+// queue, and the rows all queues have ready are consumed together, so the
+// memory held is bounded by the filters' delays and one Sperling window, not
+// by the record length. What is kept to the end is small: running
+// accumulators per item, index and section; for the percentile statistic the
+// points it works on (with a sliding mean: one per sliding_step_m).
 
 namespace railval::assessment {
 namespace {
 
 using acquisition::Record;
+using acquisition::RecordHeader;
+
+// Samples whose mean step sets the sample rate (the whole record when shorter).
+constexpr std::size_t kRateSamples = 10000;
 
 struct WheelChannels {
   std::optional<std::size_t> p, q;  // column indices
@@ -31,20 +47,10 @@ struct CarbodyChannels {
   std::optional<std::size_t> acc_y, acc_z;
 };
 
-// The record's time and location columns and the sample rate.
-struct Basis {
-  const std::vector<double>* time = nullptr;
-  const std::vector<double>* distance = nullptr;  // null when absent
-  const std::vector<double>* speed = nullptr;
-  double fs_hz = 0;
-};
-
-// A series reduced to the points its statistic works on: each raw sample, or
-// each sliding-mean window (located at the first sample at/after its centre).
-struct Points {
-  std::vector<double> value;
-  std::vector<std::size_t> sample;  // record sample locating each point
-  std::vector<double> position_m;   // distance used for section membership
+// Where a sample lies: time, distance, speed (0 when the record lacks the
+// channel; the row then leaves that field empty).
+struct Loc {
+  double t = 0, d = 0, v = 0;
 };
 
 std::string verdict_for_limit(double value, const std::optional<double>& limit) {
@@ -60,193 +66,772 @@ std::string verdict_for_grades(double value, const std::vector<double>& grades) 
   return "fail";
 }
 
-Basis make_basis(const Record& record, const AssessOptions& options, const std::string& source) {
-  Basis basis;
-  const auto t = record.header.find(acquisition::kTimeChannel);
-  if (!t) throw_input_error({.file = source, .channel = "time_s"}, "expected a time_s channel");
-  basis.time = &record.columns[*t];
-  if (const auto d = record.header.find(acquisition::kDistanceChannel)) {
-    basis.distance = &record.columns[*d];
-  }
-  if (const auto v = record.header.find(acquisition::kSpeedChannel)) {
-    basis.speed = &record.columns[*v];
-  }
-  const std::vector<double>& time = *basis.time;
-  const std::size_t n = time.size();
-  if (n < 2) {
-    throw_input_error({.file = source, .channel = "time_s"},
-                      fmt::format("expected at least 2 samples, got {}", n));
-  }
-  const double dt = (time.back() - time.front()) / static_cast<double>(n - 1);
-  if (!(dt > 0))
-    throw_input_error({.file = source, .channel = "time_s"}, "expected increasing time");
-  for (std::size_t i = 1; i < n; ++i) {
-    const double step = time[i] - time[i - 1];
-    if (std::abs(step - dt) > options.time_step_tolerance * dt) {
-      throw_input_error(
-          {.file = source, .channel = "time_s"},
-          fmt::format("expected a uniform time step of {} s (within {} %) for filtering, got {} s "
-                      "at sample {} (time {} s)",
-                      dt, 100 * options.time_step_tolerance, step, i, time[i]));
-    }
-  }
-  basis.fs_hz = 1 / dt;
-  if (basis.distance) {
-    const std::vector<double>& d = *basis.distance;
-    for (std::size_t i = 1; i < n; ++i) {
-      if (d[i] < d[i - 1]) {
-        throw_input_error({.file = source, .channel = "distance_m"},
-                          fmt::format("expected non-decreasing distance, got {} m after {} m at "
-                                      "sample {} (time {} s)",
-                                      d[i], d[i - 1], i, time[i]));
-      }
-    }
-  }
-  return basis;
-}
-
-Points make_points(const std::vector<double>& series, const Basis& basis,
-                   const ForceProcessing& forces) {
-  Points points;
-  if (forces.sliding_window_m > 0) {
-    SlidingMean sm = sliding_mean_by_distance(*basis.distance, series, forces.sliding_window_m,
-                                              forces.sliding_step_m);
-    points.value = std::move(sm.value);
-    points.sample = std::move(sm.sample);
-    points.position_m = std::move(sm.centre_m);
-    return points;
-  }
-  points.value = series;
-  points.sample.resize(series.size());
-  for (std::size_t i = 0; i < series.size(); ++i) points.sample[i] = i;
-  if (basis.distance) points.position_m = *basis.distance;
-  return points;
-}
-
-class Assessor {
+// A FIFO of doubles with amortised O(1) pop from the front.
+class Queue {
  public:
-  Assessor(AssessmentResult& result, const Basis& basis) : result_(result), basis_(basis) {}
-
-  // One row per section (or one without sections) from the points of a series.
-  void add_force_rows(const std::string& item, const std::string& index, const std::string& unit,
-                      const Points& points, bool two_sided, const LimitPair& limits) {
-    const ForceProcessing& f = result_.profile.forces;
-    for_each_section([&](const Section* section) {
-      std::vector<double> values;
-      std::vector<std::size_t> where;
-      for (std::size_t k = 0; k < points.value.size(); ++k) {
-        if (section && !section->contains(points.position_m[k])) continue;
-        values.push_back(points.value[k]);
-        where.push_back(points.sample[k]);
-      }
-      IndexRow row = base_row(item, index, unit, section);
-      if (const auto g = governing_value(values, f.statistic, two_sided, f.percentile_high,
-                                         f.percentile_low)) {
-        row.value = g->value;
-        locate(row, where[g->index]);
-      }
-      row.limit = limits.limit;
-      row.limit2 = limits.limit2;
-      row.verdict = verdict_for_limit(row.value, row.limit);
-      result_.rows.push_back(std::move(row));
-    });
+  std::vector<double>& back_buffer() { return data_; }
+  std::size_t size() const { return data_.size() - head_; }
+  std::span<const double> front(std::size_t n) const { return {data_.data() + head_, n}; }
+  void pop(std::size_t n) {
+    head_ += n;
+    if (head_ >= 4096 && head_ * 2 >= data_.size()) {
+      data_.erase(data_.begin(), data_.begin() + static_cast<std::ptrdiff_t>(head_));
+      head_ = 0;
+    }
   }
 
-  // Wheel lift rows (only where lift occurred): total lifted time [s], located
-  // at the first lifted sample.
-  void add_lift_rows(const std::string& item, const std::vector<double>& p_kN) {
-    const double threshold = result_.profile.forces.lift_threshold_kN;
-    for_each_section([&](const Section* section) {
-      std::size_t count = 0;
-      std::optional<std::size_t> first;
-      for (std::size_t i = 0; i < p_kN.size(); ++i) {
-        if (section && !section->contains((*basis_.distance)[i])) continue;
-        if (p_kN[i] < threshold || p_kN[i] <= 0) {
-          ++count;
-          if (!first) first = i;
+ private:
+  std::vector<double> data_;
+  std::size_t head_ = 0;
+};
+
+// One processed channel: a record column, zero-phase filtered or as is.
+struct Stream {
+  std::size_t column = 0;
+  std::unique_ptr<StreamingFiltfilt> filter;  // null: unfiltered
+  Queue out;
+  void push(std::span<const double> x) {
+    if (filter) {
+      filter->push(x, out.back_buffer());
+    } else {
+      out.back_buffer().insert(out.back_buffer().end(), x.begin(), x.end());
+    }
+  }
+  void finish() {
+    if (filter) filter->finish(out.back_buffer());
+  }
+};
+
+// Running governing value of the kPeak statistic (first occurrence of the
+// largest value, or of the largest magnitude when two-sided; NaN skipped),
+// exactly as governing_value() over the same sequence.
+struct PeakAccumulator {
+  bool any = false;
+  double value = 0;
+  Loc loc;
+  void add(double x, bool two_sided, const Loc& where) {
+    if (std::isnan(x)) return;
+    const double v = two_sided ? std::abs(x) : x;
+    if (!any || v > value) {
+      any = true;
+      value = v;
+      loc = where;
+    }
+  }
+};
+
+struct LiftAccumulator {
+  std::size_t count = 0;
+  std::optional<Loc> first;
+};
+
+struct SperlingAccumulator {
+  bool any = false;
+  double w = 0;
+  Loc loc;
+};
+
+// One index series (Q/P of a wheel, ΔP/P̄ or H of a wheelset).
+struct SeriesSpec {
+  std::string item, index, unit;
+  bool two_sided = false;
+  LimitPair limits;
+};
+
+// One Sperling channel.
+struct SperlingChannel {
+  std::string location, channel;
+  SperlingDirection direction = SperlingDirection::kLateral;
+  std::size_t stream = 0;                 // index into the engine's streams
+  std::vector<double> buf;                // samples of the current window (from its start)
+  std::size_t start = 0;                  // record sample of buf[0]
+  std::vector<SperlingAccumulator> best;  // per slot
+};
+
+// The streaming engine behind assess_record() and assess_file().
+class AssessmentEngine {
+ public:
+  AssessmentEngine(const RecordHeader& header, const AssessOptions& options,
+                   const std::vector<Section>& sections, const std::string& source_name);
+  // rows of every record column (columns[c] for channel c).
+  void push(std::span<const std::span<const double>> columns, std::size_t rows);
+  AssessmentResult finish();
+
+ private:
+  std::size_t slots() const { return std::max<std::size_t>(1, result_.sections.size()); }
+  bool in_slot(std::size_t slot, double position) const {
+    return result_.sections.empty() || result_.sections[slot].contains(position);
+  }
+  void start();
+  void process_raw(std::span<const std::span<const double>> columns, std::size_t rows);
+  void consume_ready();
+  void consume(std::size_t rows);
+  void add_point(double position, const Loc& loc, std::span<const double> values);
+  void sliding_push(const Loc& loc, std::span<const double> values);
+  void sliding_window(std::size_t available, bool at_end);
+  Loc loc_at_ring(std::size_t sample) const { return ring_[sample % ring_.size()]; }
+  IndexRow base_row(const SeriesSpec& spec, std::size_t slot) const;
+  void locate(IndexRow& row, const Loc& loc) const;
+
+  AssessmentResult result_;
+  std::string source_;
+  const StandardProfile* profile_ = nullptr;
+  std::size_t time_col_ = 0;
+  std::optional<std::size_t> distance_col_, speed_col_;
+  std::map<int, WheelsetChannels> wheelsets_;
+  std::map<std::string, CarbodyChannels> carbodies_;
+  bool assess_forces_ = false, assess_ride_ = false;
+
+  // Before start(): the first rows, until the sample rate is known.
+  bool started_ = false;
+  std::vector<std::size_t> used_columns_;
+  std::vector<std::vector<double>> prebuffer_;  // per used column
+  double dt_ = 0;
+  std::size_t raw_rows_ = 0;  // rows checked so far
+  double last_time_ = 0, last_distance_ = 0;
+
+  // Streams: [0] time, then distance, speed, then forces (P, Q per wheel),
+  // then accelerations.
+  std::vector<Stream> streams_;
+  std::optional<std::size_t> s_distance_, s_speed_;
+  struct WheelStreams {
+    int wheelset = 0;
+    std::array<std::size_t, 2> p{}, q{};
+  };
+  std::vector<WheelStreams> wheel_streams_;
+  std::size_t consumed_ = 0;  // aligned rows consumed
+
+  // Force series: Q/P per wheel (in wheel order), ΔP/P̄ per wheelset, H per wheelset.
+  std::vector<SeriesSpec> series_;
+  std::size_t n_qp_ = 0, n_dp_ = 0, n_h_ = 0;
+  std::vector<std::vector<PeakAccumulator>> peak_;  // [series][slot]
+  std::vector<std::vector<LiftAccumulator>> lift_;  // [wheel][slot]
+  // Percentile statistic: every point.
+  std::vector<double> point_position_;
+  std::vector<Loc> point_loc_;
+  std::vector<std::vector<double>> point_values_;  // [series][point]
+  std::vector<double> values_scratch_;
+
+  // Sliding mean over distance, shared geometry of all series.
+  struct Sliding {
+    double half = 0, step = 0, first = 0;
+    bool have_first = false;
+    std::size_t base = 0;  // record sample of rows[0]
+    std::vector<double> dist;
+    std::vector<Loc> loc;
+    std::vector<double> vals;  // series values, S per row
+    std::size_t lo = 0, hi = 0, centre = 0, w = 0;
+    std::optional<std::size_t> last_window;  // windows 0..last_window exist
+    std::vector<double> sum;
+    std::vector<std::size_t> valid;
+  } sl_;
+  std::vector<double> point_scratch_;
+
+  // Sperling.
+  std::vector<SperlingChannel> sperling_;
+  std::size_t window_samples_ = 0, hop_samples_ = 0;
+  std::vector<Loc> ring_;  // locations of the last window_samples_ rows
+};
+
+AssessmentEngine::AssessmentEngine(const RecordHeader& header, const AssessOptions& options,
+                                   const std::vector<Section>& sections,
+                                   const std::string& source_name)
+    : source_(source_name) {
+  if (const std::string problem = options.validate(); !problem.empty()) throw InputError(problem);
+  result_.options = options;
+  result_.source_name = source_name;
+  result_.sections = sections;
+  result_.profile = builtin_profile(options.standard);
+  if (options.profile_file) apply_profile_file(result_.profile, options.profile_file->string());
+  profile_ = &result_.profile;
+  const StandardProfile& profile = result_.profile;
+
+  const int direction = header.running_direction;
+  if (direction != 1 && direction != -1) {
+    throw_input_error({.file = source_name},
+                      fmt::format("expected running direction +1 or -1, got {}", direction));
+  }
+  result_.running_direction = direction;
+  const auto t = header.find(acquisition::kTimeChannel);
+  if (!t)
+    throw_input_error({.file = source_name, .channel = "time_s"}, "expected a time_s channel");
+  time_col_ = *t;
+  distance_col_ = header.find(acquisition::kDistanceChannel);
+  speed_col_ = header.find(acquisition::kSpeedChannel);
+  if (!sections.empty() && !distance_col_) {
+    throw_input_error({.file = source_name, .channel = "distance_m"},
+                      "a sections file needs distance_m in the record, which has none");
+  }
+
+  // Discover the force and acceleration channels.
+  std::optional<std::string> first_strain;
+  bool any_force = false;
+  for (std::size_t c = 0; c < header.channels.size(); ++c) {
+    const std::string& name = header.channels[c].name;
+    if (acquisition::is_strain_channel(name)) {
+      if (!first_strain) first_strain = name;
+      continue;
+    }
+    if (const auto wheel = acquisition::parse_wheel_channel(name)) {
+      const bool force = wheel->quantity == "P_kN" || wheel->quantity == "Q_kN";
+      if (force && !wheel->group.empty()) {
+        throw_input_error({.file = source_name, .channel = name},
+                          "expected wheel forces W<n>.<L|R>.P_kN/.Q_kN, got a bridge-group force: "
+                          "group forces must be combined into one force per wheel first");
+      }
+      if (!force) continue;
+      any_force = true;
+      WheelChannels& w = wheelsets_[wheel->wheelset].side[wheel->side == 'L' ? 0 : 1];
+      (wheel->quantity == "P_kN" ? w.p : w.q) = c;
+    } else if (acquisition::is_acceleration_channel(name)) {
+      const std::size_t dot = name.rfind('.');
+      CarbodyChannels& cb = carbodies_[name.substr(0, dot)];
+      (name.substr(dot + 1) == "acc_y" ? cb.acc_y : cb.acc_z) = c;
+    }
+  }
+  for (const auto& [n, ws] : wheelsets_) {
+    for (int side = 0; side < 2; ++side) {
+      const char s = side == 0 ? 'L' : 'R';
+      const WheelChannels& w = ws.side[side];
+      if (w.p.has_value() != w.q.has_value()) {
+        const std::string have = acquisition::wheel_channel_name(n, s, w.p ? "P_kN" : "Q_kN");
+        const std::string missing = acquisition::wheel_channel_name(n, s, w.p ? "Q_kN" : "P_kN");
+        throw_input_error({.file = source_name, .channel = have},
+                          fmt::format("expected {} beside it, not found", missing));
+      }
+      if (!w.p) {
+        const std::string other = acquisition::wheel_id(n, side == 0 ? 'R' : 'L');
+        throw_input_error({.file = source_name, .channel = other + ".P_kN"},
+                          fmt::format("expected the forces of both wheels of W{}, got none for {}",
+                                      n, acquisition::wheel_id(n, s)));
+      }
+    }
+  }
+  const bool force_indices =
+      profile.derailment.enabled || profile.load_reduction.enabled || profile.axle_lateral.enabled;
+  if (first_strain && !any_force) {
+    throw_input_error({.file = source_name, .channel = *first_strain},
+                      "expected force channels W<n>.<L|R>.P_kN and .Q_kN, found none: record holds "
+                      "strain bridges, not forces: run `railval convert` first");
+  }
+  assess_forces_ = !wheelsets_.empty() && force_indices;
+  assess_ride_ = !carbodies_.empty() && profile.sperling.enabled;
+  if (wheelsets_.empty() && carbodies_.empty()) {
+    throw_input_error({.file = source_name},
+                      "expected force channels W<n>.<L|R>.P_kN and .Q_kN or carbody accelerations "
+                      "<location>.acc_y/.acc_z, found none");
+  }
+  // Sperling-only is legitimate only for a record without any wheel channel.
+  if (force_indices && wheelsets_.empty() && (any_force || first_strain)) {
+    throw_input_error({.file = source_name},
+                      fmt::format("profile {} enables force indices but the record holds no "
+                                  "wheelset force pair W<n>.<L|R>.P_kN/.Q_kN",
+                                  profile.name));
+  }
+  if (!assess_forces_ && !assess_ride_) {
+    throw_input_error({.file = source_name},
+                      fmt::format("nothing to assess: profile {} disables the indices of the "
+                                  "channels this record has",
+                                  profile.name));
+  }
+  if (assess_forces_ && profile.forces.sliding_window_m > 0 && !distance_col_) {
+    throw_input_error({.file = source_name, .channel = "distance_m"},
+                      fmt::format("profile {} uses a {} m sliding mean over distance and needs "
+                                  "distance_m in the record, which has none",
+                                  profile.name, profile.forces.sliding_window_m));
+  }
+  result_.axle_lateral_limit_kN =
+      profile.axle_lateral_limit_kN(options.static_axle_load_kN, options.vehicle_class);
+
+  // Columns the assessment reads, in stream order.
+  used_columns_.push_back(time_col_);
+  if (distance_col_) used_columns_.push_back(*distance_col_);
+  if (speed_col_) used_columns_.push_back(*speed_col_);
+  if (assess_forces_) {
+    for (const auto& [n, ws] : wheelsets_) {
+      for (int side = 0; side < 2; ++side) {
+        used_columns_.push_back(*ws.side[side].p);
+        used_columns_.push_back(*ws.side[side].q);
+      }
+    }
+  }
+  if (assess_ride_) {
+    for (const SperlingDirection dir :
+         {SperlingDirection::kLateral, SperlingDirection::kVertical}) {
+      const bool lateral = dir == SperlingDirection::kLateral;
+      for (const auto& [location, cb] : carbodies_) {
+        const auto column = lateral ? cb.acc_y : cb.acc_z;
+        if (!column) continue;
+        SperlingChannel ch;
+        ch.location = location;
+        ch.channel = header.channels[*column].name;
+        ch.direction = dir;
+        ch.stream = used_columns_.size();
+        ch.best.resize(slots());
+        used_columns_.push_back(*column);
+        sperling_.push_back(std::move(ch));
+      }
+    }
+  }
+  prebuffer_.resize(used_columns_.size());
+
+  // Index series.
+  if (assess_forces_) {
+    if (profile.derailment.enabled) {
+      for (const auto& [n, ws] : wheelsets_) {
+        for (int side = 0; side < 2; ++side) {
+          series_.push_back({acquisition::wheel_id(n, side == 0 ? 'L' : 'R'),
+                             "derailment_coefficient", "-", false, profile.derailment.limits});
         }
       }
-      if (count == 0) return;
-      IndexRow row = base_row(item, "wheel_lift", "s", section);
-      row.value = static_cast<double>(count) / basis_.fs_hz;
-      locate(row, *first);
-      row.verdict = "n/a";
-      result_.rows.push_back(std::move(row));
-    });
+      n_qp_ = 2 * wheelsets_.size();
+      lift_.assign(n_qp_, std::vector<LiftAccumulator>(slots()));
+    }
+    if (profile.load_reduction.enabled) {
+      for (const auto& [n, ws] : wheelsets_) {
+        series_.push_back({fmt::format("W{}", n), "wheel_load_reduction_rate", "-", false,
+                           profile.load_reduction.limits});
+      }
+      n_dp_ = wheelsets_.size();
+    }
+    if (profile.axle_lateral.enabled) {
+      for (const auto& [n, ws] : wheelsets_) {
+        series_.push_back({fmt::format("W{}", n), "axle_lateral_force", "kN", true,
+                           LimitPair{result_.axle_lateral_limit_kN, std::nullopt}});
+      }
+      n_h_ = wheelsets_.size();
+    }
+    peak_.assign(series_.size(), std::vector<PeakAccumulator>(slots()));
+    point_values_.resize(series_.size());
+    const ForceProcessing& f = profile.forces;
+    if (f.sliding_window_m > 0) {
+      sl_.half = f.sliding_window_m / 2;
+      sl_.step = f.sliding_step_m;
+      if (!(sl_.half > 0) || !(sl_.step > 0)) {
+        throw_input_error({.file = source_name}, "sliding mean: window and step must be > 0");
+      }
+      sl_.sum.assign(series_.size(), 0.0);
+      sl_.valid.assign(series_.size(), 0);
+    }
+  }
+}
+
+void AssessmentEngine::push(std::span<const std::span<const double>> columns, std::size_t rows) {
+  if (rows == 0) return;
+  if (started_) {
+    process_raw(columns, rows);
+    return;
+  }
+  for (std::size_t k = 0; k < used_columns_.size(); ++k) {
+    const auto x = columns[used_columns_[k]].first(rows);
+    prebuffer_[k].insert(prebuffer_[k].end(), x.begin(), x.end());
+  }
+  if (prebuffer_[0].size() >= kRateSamples) start();
+}
+
+void AssessmentEngine::start() {
+  const StandardProfile& profile = *profile_;
+  const std::vector<double>& time = prebuffer_[0];
+  const std::size_t n = std::min(time.size(), kRateSamples);
+  if (n < 2) {
+    throw_input_error({.file = source_, .channel = "time_s"},
+                      fmt::format("expected at least 2 samples, got {}", n));
+  }
+  dt_ = (time[n - 1] - time[0]) / static_cast<double>(n - 1);
+  if (!(dt_ > 0))
+    throw_input_error({.file = source_, .channel = "time_s"}, "expected increasing time");
+  const double fs = 1 / dt_;
+  result_.sample_rate_hz = fs;
+
+  // Streams in used_columns_ order, each with its filter.
+  std::optional<SosFilter> lowpass;
+  const ForceProcessing& f = profile.forces;
+  if (assess_forces_ && f.lowpass_hz > 0) {
+    if (!(f.lowpass_hz < fs / 2)) {
+      throw_input_error({.file = source_, .channel = "time_s"},
+                        fmt::format("setting forces.lowpass_hz = {} Hz must be below half the "
+                                    "sample rate ({} Hz)",
+                                    f.lowpass_hz, fs / 2));
+    }
+    lowpass = butterworth_lowpass(f.filter_order, f.lowpass_hz, fs);
+  }
+  std::optional<SosFilter> acc_filter;
+  if (assess_ride_) {
+    const SperlingSettings& s = profile.sperling;
+    const std::string& channel = sperling_.front().channel;
+    if (s.acceleration_filter.kind != FilterKind::kNone &&
+        !(s.acceleration_filter.f_high_hz < fs / 2)) {
+      throw_input_error({.file = source_, .channel = channel},
+                        fmt::format("setting {} = {} Hz must be below half the sample rate "
+                                    "({} Hz)",
+                                    "sperling.acceleration_filter.f_high_hz",
+                                    s.acceleration_filter.f_high_hz, fs / 2));
+    }
+    if (s.acceleration_filter.kind == FilterKind::kLowPass) {
+      acc_filter =
+          butterworth_lowpass(s.acceleration_filter.order, s.acceleration_filter.f_high_hz, fs);
+    } else if (s.acceleration_filter.kind == FilterKind::kBandPass) {
+      acc_filter = butterworth_bandpass(s.acceleration_filter.order, s.acceleration_filter.f_low_hz,
+                                        s.acceleration_filter.f_high_hz, fs);
+    }
+    if (!(fs / 2 > s.f_max_hz)) {
+      throw_input_error({.file = source_, .channel = channel},
+                        "sample rate " + std::to_string(fs) +
+                            " Hz cannot resolve the Sperling band up to " +
+                            std::to_string(s.f_max_hz) + " Hz (needs fs/2 > f_max)");
+    }
+    window_samples_ = static_cast<std::size_t>(std::llround(s.window_s * fs));
+    if (window_samples_ < 2) {
+      throw_input_error(
+          {.file = source_, .channel = channel},
+          fmt::format("Sperling window of {} s is shorter than 2 samples", s.window_s));
+    }
+    const double hop = std::round(static_cast<double>(window_samples_) * (1 - s.overlap));
+    hop_samples_ = std::max<std::size_t>(1, static_cast<std::size_t>(hop));
+    ring_.resize(window_samples_);
+    for (SperlingChannel& ch : sperling_) ch.buf.reserve(window_samples_);
+  }
+  // One stream per used column, in the same order.
+  streams_.resize(used_columns_.size());
+  for (std::size_t s = 0; s < streams_.size(); ++s) streams_[s].column = used_columns_[s];
+  std::size_t k = 1;  // [0] is time_s
+  if (distance_col_) s_distance_ = k++;
+  if (speed_col_) s_speed_ = k++;
+  if (assess_forces_) {
+    for (const auto& [n, ws] : wheelsets_) {
+      WheelStreams w;
+      w.wheelset = n;
+      for (int side = 0; side < 2; ++side) {
+        w.p[side] = k++;
+        w.q[side] = k++;
+        for (const std::size_t s : {w.p[side], w.q[side]}) {
+          if (lowpass) streams_[s].filter = std::make_unique<StreamingFiltfilt>(*lowpass);
+        }
+      }
+      wheel_streams_.push_back(w);
+    }
+  }
+  for (const SperlingChannel& ch : sperling_) {
+    if (acc_filter) streams_[ch.stream].filter = std::make_unique<StreamingFiltfilt>(*acc_filter);
+  }
+  started_ = true;
+
+  // Replay the first rows.
+  std::vector<std::vector<double>> pre = std::move(prebuffer_);
+  prebuffer_.clear();
+  std::vector<std::span<const double>> columns(
+      *std::max_element(used_columns_.begin(), used_columns_.end()) + 1);
+  for (std::size_t s = 0; s < used_columns_.size(); ++s) columns[used_columns_[s]] = pre[s];
+  process_raw(columns, pre[0].size());
+}
+
+void AssessmentEngine::process_raw(std::span<const std::span<const double>> columns,
+                                   std::size_t rows) {
+  const double tolerance = result_.options.time_step_tolerance;
+  const auto time = columns[time_col_].first(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const std::size_t sample = raw_rows_ + i;
+    if (sample > 0) {
+      const double step = time[i] - last_time_;
+      if (std::abs(step - dt_) > tolerance * dt_) {
+        throw_input_error(
+            {.file = source_, .channel = "time_s"},
+            fmt::format("expected a uniform time step of {} s (within {} %) for filtering, got {} "
+                        "s at sample {} (time {} s)",
+                        dt_, 100 * tolerance, step, sample, time[i]));
+      }
+    }
+    last_time_ = time[i];
+    if (distance_col_) {
+      const double d = columns[*distance_col_][i];
+      if (sample > 0 && d < last_distance_) {
+        throw_input_error({.file = source_, .channel = "distance_m"},
+                          fmt::format("expected non-decreasing distance, got {} m after {} m at "
+                                      "sample {} (time {} s)",
+                                      d, last_distance_, sample, time[i]));
+      }
+      last_distance_ = d;
+    }
+  }
+  raw_rows_ += rows;
+  for (Stream& s : streams_) s.push(columns[s.column].first(rows));
+  consume_ready();
+}
+
+void AssessmentEngine::consume_ready() {
+  std::size_t ready = streams_.front().out.size();
+  for (const Stream& s : streams_) ready = std::min(ready, s.out.size());
+  if (ready > 0) consume(ready);
+}
+
+void AssessmentEngine::consume(std::size_t rows) {
+  const StandardProfile& profile = *profile_;
+  const ForceProcessing& f = profile.forces;
+  const auto time = streams_[0].out.front(rows);
+  std::span<const double> dist, speed;
+  if (s_distance_) dist = streams_[*s_distance_].out.front(rows);
+  if (s_speed_) speed = streams_[*s_speed_].out.front(rows);
+  auto loc_of = [&](std::size_t i) {
+    return Loc{time[i], s_distance_ ? dist[i] : 0.0, s_speed_ ? speed[i] : 0.0};
+  };
+
+  if (assess_forces_) {
+    // Series values of this block, [series][row].
+    std::vector<std::vector<double>> values;
+    values.reserve(series_.size());
+    if (profile.derailment.enabled) {
+      for (std::size_t w = 0; w < wheel_streams_.size(); ++w) {
+        for (int side = 0; side < 2; ++side) {
+          const auto p = streams_[wheel_streams_[w].p[side]].out.front(rows);
+          const auto q = streams_[wheel_streams_[w].q[side]].out.front(rows);
+          values.push_back(derailment_coefficient(p, q, f.lift_threshold_kN));
+          // Wheel lift per slot.
+          std::vector<LiftAccumulator>& lift = lift_[2 * w + static_cast<std::size_t>(side)];
+          for (std::size_t i = 0; i < rows; ++i) {
+            if (!(p[i] < f.lift_threshold_kN || p[i] <= 0)) continue;
+            for (std::size_t slot = 0; slot < slots(); ++slot) {
+              if (!in_slot(slot, s_distance_ ? dist[i] : 0.0)) continue;
+              ++lift[slot].count;
+              if (!lift[slot].first) lift[slot].first = loc_of(i);
+            }
+          }
+        }
+      }
+    }
+    if (profile.load_reduction.enabled) {
+      for (const WheelStreams& w : wheel_streams_) {
+        values.push_back(wheel_load_reduction_rate(
+            streams_[w.p[0]].out.front(rows), streams_[w.p[1]].out.front(rows),
+            profile.load_reduction.reference, result_.options.static_axle_load_kN / 2,
+            f.lift_threshold_kN));
+      }
+    }
+    if (profile.axle_lateral.enabled) {
+      for (const WheelStreams& w : wheel_streams_) {
+        values.push_back(axle_lateral_force(streams_[w.q[0]].out.front(rows),
+                                            streams_[w.q[1]].out.front(rows),
+                                            result_.running_direction));
+      }
+    }
+    values_scratch_.resize(series_.size());
+    for (std::size_t i = 0; i < rows; ++i) {
+      for (std::size_t s = 0; s < series_.size(); ++s) values_scratch_[s] = values[s][i];
+      if (f.sliding_window_m > 0) {
+        sliding_push(loc_of(i), values_scratch_);
+      } else {
+        add_point(s_distance_ ? dist[i] : 0.0, loc_of(i), values_scratch_);
+      }
+    }
   }
 
-  void add_sperling_rows(const std::string& item, const std::string& index,
-                         const SperlingWindows& windows, const std::vector<double>& grades) {
-    for_each_section([&](const Section* section) {
-      IndexRow row = base_row(item, index, "-", section);
-      std::optional<std::size_t> best;
-      for (std::size_t k = 0; k < windows.w.size(); ++k) {
-        if (section && !section->contains((*basis_.distance)[windows.centre[k]])) continue;
-        if (!best || windows.w[k] > windows.w[*best]) best = k;
+  if (assess_ride_) {
+    const SperlingSettings& settings = profile.sperling;
+    const double fs = result_.sample_rate_hz;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const std::size_t sample = consumed_ + i;
+      ring_[sample % ring_.size()] = loc_of(i);
+      for (SperlingChannel& ch : sperling_) {
+        ch.buf.push_back(streams_[ch.stream].out.front(rows)[i]);
+        if (ch.buf.size() < window_samples_) continue;
+        const double w = sperling_window(ch.buf, fs, ch.direction, settings);
+        const Loc centre = loc_at_ring(ch.start + window_samples_ / 2);
+        for (std::size_t slot = 0; slot < slots(); ++slot) {
+          if (!in_slot(slot, centre.d)) continue;
+          SperlingAccumulator& best = ch.best[slot];
+          if (!best.any || w > best.w) best = {true, w, centre};
+        }
+        const std::size_t drop = std::min(hop_samples_, ch.buf.size());
+        ch.buf.erase(ch.buf.begin(), ch.buf.begin() + static_cast<std::ptrdiff_t>(drop));
+        ch.start += hop_samples_;  // overlap >= 0 keeps hop <= window
       }
-      if (best) {
-        row.value = windows.w[*best];
-        locate(row, windows.centre[*best]);
+    }
+  }
+  for (Stream& s : streams_) s.out.pop(rows);
+  consumed_ += rows;
+}
+
+void AssessmentEngine::add_point(double position, const Loc& loc, std::span<const double> values) {
+  const ForceProcessing& f = profile_->forces;
+  if (f.statistic == Statistic::kPeak) {
+    for (std::size_t slot = 0; slot < slots(); ++slot) {
+      if (!in_slot(slot, position)) continue;
+      for (std::size_t s = 0; s < series_.size(); ++s) {
+        peak_[s][slot].add(values[s], series_[s].two_sided, loc);
+      }
+    }
+    return;
+  }
+  point_position_.push_back(position);
+  point_loc_.push_back(loc);
+  for (std::size_t s = 0; s < series_.size(); ++s) point_values_[s].push_back(values[s]);
+}
+
+// As sliding_mean_by_distance(), one sample at a time: windows of length
+// 2 half centred every `step` from distance[0] + half to distance[last] -
+// half; a window is evaluated as soon as a sample at or beyond its end has
+// arrived (or at the end of the record), with the same operations in the
+// same order, so the means are identical.
+void AssessmentEngine::sliding_push(const Loc& loc, std::span<const double> values) {
+  Sliding& s = sl_;
+  if (!s.have_first) {
+    s.first = loc.d + s.half;
+    s.have_first = true;
+  }
+  s.dist.push_back(loc.d);
+  s.loc.push_back(loc);
+  s.vals.insert(s.vals.end(), values.begin(), values.end());
+  const double last = loc.d - s.half;
+  if (!(s.first > last)) {
+    s.last_window = static_cast<std::size_t>(std::floor((last - s.first) / s.step + 1e-9));
+  }
+  sliding_window(s.base + s.dist.size(), false);
+}
+
+void AssessmentEngine::sliding_window(std::size_t available, bool at_end) {
+  Sliding& s = sl_;
+  const std::size_t n_series = series_.size();
+  auto d = [&](std::size_t sample) { return s.dist[sample - s.base]; };
+  while (s.last_window && s.w <= *s.last_window) {
+    const double centre = s.first + static_cast<double>(s.w) * s.step;
+    if (!at_end && d(available - 1) < centre + s.half) return;  // window not complete yet
+    while (s.hi < available && d(s.hi) < centre + s.half) {
+      for (std::size_t k = 0; k < n_series; ++k) {
+        const double v = s.vals[(s.hi - s.base) * n_series + k];
+        if (!std::isnan(v)) {
+          s.sum[k] += v;
+          ++s.valid[k];
+        }
+      }
+      ++s.hi;
+    }
+    while (s.lo < s.hi && d(s.lo) < centre - s.half) {
+      for (std::size_t k = 0; k < n_series; ++k) {
+        const double v = s.vals[(s.lo - s.base) * n_series + k];
+        if (!std::isnan(v)) {
+          s.sum[k] -= v;
+          --s.valid[k];
+        }
+      }
+      ++s.lo;
+    }
+    while (s.centre + 1 < available && d(s.centre) < centre) ++s.centre;
+    point_scratch_.resize(n_series);
+    for (std::size_t k = 0; k < n_series; ++k) {
+      if (s.valid[k] == 0) s.sum[k] = 0;
+      point_scratch_[k] = s.valid[k] > 0 ? s.sum[k] / static_cast<double>(s.valid[k])
+                                         : std::numeric_limits<double>::quiet_NaN();
+    }
+    add_point(centre, s.loc[s.centre - s.base], point_scratch_);
+    ++s.w;
+    // Drop rows no later window needs.
+    const std::size_t keep_from = std::min(s.lo, s.centre);
+    if (keep_from - s.base >= 4096 && 2 * (keep_from - s.base) >= s.dist.size()) {
+      const auto drop = static_cast<std::ptrdiff_t>(keep_from - s.base);
+      s.dist.erase(s.dist.begin(), s.dist.begin() + drop);
+      s.loc.erase(s.loc.begin(), s.loc.begin() + drop);
+      s.vals.erase(s.vals.begin(), s.vals.begin() + drop * static_cast<std::ptrdiff_t>(n_series));
+      s.base = keep_from;
+    }
+  }
+}
+
+IndexRow AssessmentEngine::base_row(const SeriesSpec& spec, std::size_t slot) const {
+  IndexRow row;
+  row.item = spec.item;
+  row.index = spec.index;
+  row.unit = spec.unit;
+  if (!result_.sections.empty()) row.section = result_.sections[slot].label;
+  return row;
+}
+
+void AssessmentEngine::locate(IndexRow& row, const Loc& loc) const {
+  row.time_s = loc.t;
+  if (distance_col_) row.distance_m = loc.d;
+  if (speed_col_) row.speed_kmh = loc.v;
+}
+
+AssessmentResult AssessmentEngine::finish() {
+  if (!started_) start();
+  for (Stream& s : streams_) s.finish();
+  consume_ready();
+  result_.samples = raw_rows_;
+  const StandardProfile& profile = *profile_;
+  const ForceProcessing& f = profile.forces;
+  if (assess_forces_ && f.sliding_window_m > 0 && sl_.have_first) {
+    sliding_window(sl_.base + sl_.dist.size(), true);
+  }
+  if (assess_ride_ && raw_rows_ < window_samples_) {
+    throw_input_error({.file = source_, .channel = sperling_.front().channel},
+                      "record of " + std::to_string(raw_rows_) +
+                          " samples is shorter than one Sperling window of " +
+                          std::to_string(profile.sperling.window_s) + " s (" +
+                          std::to_string(window_samples_) + " samples)");
+  }
+
+  auto force_rows = [&](std::size_t s) {
+    for (std::size_t slot = 0; slot < slots(); ++slot) {
+      IndexRow row = base_row(series_[s], slot);
+      if (f.statistic == Statistic::kPeak) {
+        const PeakAccumulator& acc = peak_[s][slot];
+        if (acc.any) {
+          row.value = acc.value;
+          locate(row, acc.loc);
+        }
+      } else {
+        std::vector<double> values;
+        std::vector<std::size_t> where;
+        for (std::size_t k = 0; k < point_position_.size(); ++k) {
+          if (!in_slot(slot, point_position_[k])) continue;
+          values.push_back(point_values_[s][k]);
+          where.push_back(k);
+        }
+        if (const auto g = governing_value(values, f.statistic, series_[s].two_sided,
+                                           f.percentile_high, f.percentile_low)) {
+          row.value = g->value;
+          locate(row, point_loc_[where[g->index]]);
+        }
+      }
+      row.limit = series_[s].limits.limit;
+      row.limit2 = series_[s].limits.limit2;
+      row.verdict = verdict_for_limit(row.value, row.limit);
+      result_.rows.push_back(std::move(row));
+    }
+  };
+  std::size_t s = 0;
+  for (; s < n_qp_; ++s) force_rows(s);
+  for (std::size_t w = 0; w < lift_.size(); ++w) {
+    for (std::size_t slot = 0; slot < slots(); ++slot) {
+      const LiftAccumulator& lift = lift_[w][slot];
+      if (lift.count == 0) continue;
+      IndexRow row = base_row({series_[w].item, "wheel_lift", "s", false, {}}, slot);
+      row.value = static_cast<double>(lift.count) / result_.sample_rate_hz;
+      locate(row, *lift.first);
+      row.verdict = "n/a";
+      result_.rows.push_back(std::move(row));
+    }
+  }
+  for (; s < n_qp_ + n_dp_ + n_h_; ++s) force_rows(s);
+
+  const auto& grades = profile.sperling_grades(result_.options.vehicle_class);
+  for (const SperlingChannel& ch : sperling_) {
+    const SeriesSpec spec{
+        ch.location,
+        ch.direction == SperlingDirection::kLateral ? "sperling_lateral" : "sperling_vertical",
+        "-",
+        false,
+        {}};
+    for (std::size_t slot = 0; slot < slots(); ++slot) {
+      IndexRow row = base_row(spec, slot);
+      if (ch.best[slot].any) {
+        row.value = ch.best[slot].w;
+        locate(row, ch.best[slot].loc);
       }
       if (grades.size() == 3) row.limit = grades[2];
       row.verdict = verdict_for_grades(row.value, grades);
       result_.rows.push_back(std::move(row));
-    });
-  }
-
- private:
-  template <typename F>
-  void for_each_section(F&& f) {
-    if (result_.sections.empty()) {
-      f(nullptr);
-      return;
     }
-    for (const Section& s : result_.sections) f(&s);
   }
-
-  IndexRow base_row(const std::string& item, const std::string& index, const std::string& unit,
-                    const Section* section) const {
-    IndexRow row;
-    row.item = item;
-    row.index = index;
-    row.unit = unit;
-    if (section) row.section = section->label;
-    return row;
-  }
-
-  void locate(IndexRow& row, std::size_t sample) const {
-    row.time_s = (*basis_.time)[sample];
-    if (basis_.distance) row.distance_m = (*basis_.distance)[sample];
-    if (basis_.speed) row.speed_kmh = (*basis_.speed)[sample];
-  }
-
-  AssessmentResult& result_;
-  const Basis& basis_;
-};
-
-std::vector<double> filter_channel(const std::vector<double>& x, const FilterSettings& settings,
-                                   double fs_hz, const std::string& source,
-                                   const std::string& channel, const std::string& key) {
-  auto check = [&](double corner) {
-    if (!(corner < fs_hz / 2)) {
-      throw_input_error({.file = source, .channel = channel},
-                        fmt::format("setting {} = {} Hz must be below half the sample rate "
-                                    "({} Hz)",
-                                    key, corner, fs_hz / 2));
-    }
-  };
-  switch (settings.kind) {
-    case FilterKind::kNone:
-      return x;
-    case FilterKind::kLowPass:
-      check(settings.f_high_hz);
-      return filtfilt(butterworth_lowpass(settings.order, settings.f_high_hz, fs_hz), x);
-    case FilterKind::kBandPass:
-      check(settings.f_high_hz);
-      return filtfilt(
-          butterworth_bandpass(settings.order, settings.f_low_hz, settings.f_high_hz, fs_hz), x);
-  }
-  return x;
+  return std::move(result_);
 }
 
 }  // namespace
@@ -256,6 +841,7 @@ std::string AssessOptions::validate() const {
   if (!std::isfinite(static_axle_load_kN) || !(static_axle_load_kN > 0)) {
     return fmt::format("static axle load: expected a value > 0 kN, got {}", static_axle_load_kN);
   }
+  if (block_rows == 0) return "block rows: expected a value > 0, got 0";
   if (!(time_step_tolerance > 0 && time_step_tolerance < 1)) {
     return fmt::format("time step tolerance: expected a value in (0, 1), got {}",
                        time_step_tolerance);
@@ -288,176 +874,17 @@ std::string AssessmentResult::format_table() const {
 AssessmentResult assess_record(const Record& record, const AssessOptions& options,
                                const std::vector<Section>& sections,
                                const std::string& source_name) {
-  if (const std::string problem = options.validate(); !problem.empty()) throw InputError(problem);
-  AssessmentResult result;
-  result.options = options;
-  result.source_name = source_name;
-  result.sections = sections;
-  result.profile = builtin_profile(options.standard);
-  if (options.profile_file) apply_profile_file(result.profile, options.profile_file->string());
-  const StandardProfile& profile = result.profile;
-
-  const int direction = record.header.running_direction;
-  if (direction != 1 && direction != -1) {
-    throw_input_error({.file = source_name},
-                      fmt::format("expected running direction +1 or -1, got {}", direction));
-  }
-  result.running_direction = direction;
-  const Basis basis = make_basis(record, options, source_name);
-  result.sample_rate_hz = basis.fs_hz;
-  result.samples = record.rows();
-  if (!sections.empty() && !basis.distance) {
-    throw_input_error({.file = source_name, .channel = "distance_m"},
-                      "a sections file needs distance_m in the record, which has none");
-  }
-
-  // Discover the force and acceleration channels.
-  std::map<int, WheelsetChannels> wheelsets;
-  std::map<std::string, CarbodyChannels> carbodies;
-  for (std::size_t c = 0; c < record.header.channels.size(); ++c) {
-    const std::string& name = record.header.channels[c].name;
-    if (const auto wheel = acquisition::parse_wheel_channel(name); wheel && wheel->group.empty()) {
-      WheelChannels& w = wheelsets[wheel->wheelset].side[wheel->side == 'L' ? 0 : 1];
-      if (wheel->quantity == "P_kN") w.p = c;
-      if (wheel->quantity == "Q_kN") w.q = c;
-    } else if (acquisition::is_acceleration_channel(name)) {
-      const std::size_t dot = name.rfind('.');
-      CarbodyChannels& cb = carbodies[name.substr(0, dot)];
-      (name.substr(dot + 1) == "acc_y" ? cb.acc_y : cb.acc_z) = c;
+  AssessmentEngine engine(record.header, options, sections, source_name);
+  const std::size_t n = record.rows();
+  std::vector<std::span<const double>> columns(record.columns.size());
+  for (std::size_t start = 0; start < n; start += options.block_rows) {
+    const std::size_t rows = std::min(options.block_rows, n - start);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      columns[c] = std::span<const double>(record.columns[c]).subspan(start, rows);
     }
+    engine.push(columns, rows);
   }
-  std::erase_if(wheelsets, [](const auto& entry) {
-    const auto& s = entry.second.side;
-    return !s[0].p && !s[0].q && !s[1].p && !s[1].q;  // only strain etc. channels
-  });
-  for (const auto& [n, ws] : wheelsets) {
-    for (int side = 0; side < 2; ++side) {
-      const char s = side == 0 ? 'L' : 'R';
-      const WheelChannels& w = ws.side[side];
-      if (w.p.has_value() != w.q.has_value()) {
-        const std::string have = acquisition::wheel_channel_name(n, s, w.p ? "P_kN" : "Q_kN");
-        const std::string missing = acquisition::wheel_channel_name(n, s, w.p ? "Q_kN" : "P_kN");
-        throw_input_error({.file = source_name, .channel = have},
-                          fmt::format("expected {} beside it, not found", missing));
-      }
-      if (!w.p) {
-        const std::string other = acquisition::wheel_id(n, side == 0 ? 'R' : 'L');
-        throw_input_error({.file = source_name, .channel = other + ".P_kN"},
-                          fmt::format("expected the forces of both wheels of W{}, got none for {}",
-                                      n, acquisition::wheel_id(n, s)));
-      }
-    }
-  }
-  const bool force_indices =
-      profile.derailment.enabled || profile.load_reduction.enabled || profile.axle_lateral.enabled;
-  const bool assess_forces = !wheelsets.empty() && force_indices;
-  const bool assess_ride = !carbodies.empty() && profile.sperling.enabled;
-  if (wheelsets.empty() && carbodies.empty()) {
-    throw_input_error({.file = source_name},
-                      "expected force channels W<n>.<L|R>.P_kN and .Q_kN or carbody accelerations "
-                      "<location>.acc_y/.acc_z, found none");
-  }
-  if (!assess_forces && !assess_ride) {
-    throw_input_error({.file = source_name},
-                      fmt::format("nothing to assess: profile {} disables the indices of the "
-                                  "channels this record has",
-                                  profile.name));
-  }
-  if (assess_forces && profile.forces.sliding_window_m > 0 && !basis.distance) {
-    throw_input_error({.file = source_name, .channel = "distance_m"},
-                      fmt::format("profile {} uses a {} m sliding mean over distance and needs "
-                                  "distance_m in the record, which has none",
-                                  profile.name, profile.forces.sliding_window_m));
-  }
-  result.axle_lateral_limit_kN =
-      profile.axle_lateral_limit_kN(options.static_axle_load_kN, options.vehicle_class);
-
-  Assessor assessor(result, basis);
-  if (assess_forces) {
-    // Filter every force channel once (zero-phase: no shift of the located peaks).
-    const ForceProcessing& f = profile.forces;
-    std::optional<SosFilter> lowpass;
-    if (f.lowpass_hz > 0) {
-      if (!(f.lowpass_hz < basis.fs_hz / 2)) {
-        throw_input_error({.file = source_name, .channel = "time_s"},
-                          fmt::format("setting forces.lowpass_hz = {} Hz must be below half the "
-                                      "sample rate ({} Hz)",
-                                      f.lowpass_hz, basis.fs_hz / 2));
-      }
-      lowpass = butterworth_lowpass(f.filter_order, f.lowpass_hz, basis.fs_hz);
-    }
-    auto filtered = [&](std::size_t column) {
-      return lowpass ? filtfilt(*lowpass, record.columns[column]) : record.columns[column];
-    };
-    struct Forces {
-      std::array<std::vector<double>, 2> p, q;  // [L, R], vehicle-fixed
-    };
-    std::map<int, Forces> forces;
-    for (const auto& [n, ws] : wheelsets) {
-      Forces& fs = forces[n];
-      for (int side = 0; side < 2; ++side) {
-        fs.p[side] = filtered(*ws.side[side].p);
-        fs.q[side] = filtered(*ws.side[side].q);
-      }
-    }
-    if (profile.derailment.enabled) {
-      for (const auto& [n, fs] : forces) {
-        for (int side = 0; side < 2; ++side) {
-          const std::string item = acquisition::wheel_id(n, side == 0 ? 'L' : 'R');
-          const auto qp = derailment_coefficient(fs.p[side], fs.q[side], f.lift_threshold_kN);
-          assessor.add_force_rows(item, "derailment_coefficient", "-", make_points(qp, basis, f),
-                                  false, profile.derailment.limits);
-        }
-      }
-      for (const auto& [n, fs] : forces) {
-        for (int side = 0; side < 2; ++side) {
-          assessor.add_lift_rows(acquisition::wheel_id(n, side == 0 ? 'L' : 'R'), fs.p[side]);
-        }
-      }
-    }
-    if (profile.load_reduction.enabled) {
-      for (const auto& [n, fs] : forces) {
-        const auto rate = wheel_load_reduction_rate(
-            fs.p[0], fs.p[1], profile.load_reduction.reference, options.static_axle_load_kN / 2,
-            f.lift_threshold_kN);
-        assessor.add_force_rows(fmt::format("W{}", n), "wheel_load_reduction_rate", "-",
-                                make_points(rate, basis, f), false, profile.load_reduction.limits);
-      }
-    }
-    if (profile.axle_lateral.enabled) {
-      for (const auto& [n, fs] : forces) {
-        const auto h = axle_lateral_force(fs.q[0], fs.q[1], direction);
-        assessor.add_force_rows(fmt::format("W{}", n), "axle_lateral_force", "kN",
-                                make_points(h, basis, f), true,
-                                LimitPair{result.axle_lateral_limit_kN, std::nullopt});
-      }
-    }
-  }
-  if (assess_ride) {
-    const SperlingSettings& s = profile.sperling;
-    const auto& grades = profile.sperling_grades(options.vehicle_class);
-    for (const SperlingDirection dir :
-         {SperlingDirection::kLateral, SperlingDirection::kVertical}) {
-      const bool lateral = dir == SperlingDirection::kLateral;
-      for (const auto& [location, cb] : carbodies) {
-        const auto column = lateral ? cb.acc_y : cb.acc_z;
-        if (!column) continue;
-        const std::string& channel = record.header.channels[*column].name;
-        const auto acc =
-            filter_channel(record.columns[*column], s.acceleration_filter, basis.fs_hz, source_name,
-                           channel, "sperling.acceleration_filter.f_high_hz");
-        SperlingWindows windows;
-        try {
-          windows = sperling_windows(acc, basis.fs_hz, dir, s);
-        } catch (const std::invalid_argument& e) {
-          throw_input_error({.file = source_name, .channel = channel}, e.what());
-        }
-        assessor.add_sperling_rows(location, lateral ? "sperling_lateral" : "sperling_vertical",
-                                   windows, grades);
-      }
-    }
-  }
-  return result;
+  return engine.finish();
 }
 
 AssessmentResult assess_file(const std::filesystem::path& forces, const AssessOptions& options) {
@@ -467,8 +894,21 @@ AssessmentResult assess_file(const std::filesystem::path& forces, const AssessOp
   if (options.profile_file) apply_profile_file(profile, options.profile_file->string());
   std::vector<Section> sections;
   if (options.sections) sections = read_sections(*options.sections);
-  const Record record = acquisition::read_record(forces);
-  return assess_record(record, options, sections, forces.string());
+  acquisition::ReadOptions read_options;
+  read_options.block_rows = options.block_rows;
+  const auto reader = acquisition::open_record(forces, read_options);
+  AssessmentEngine engine(reader->header(), options, sections, forces.string());
+  acquisition::Progress progress("assessing",
+                                 options.progress && acquisition::Progress::stderr_is_terminal());
+  acquisition::Block block;
+  std::vector<std::span<const double>> columns(reader->header().channels.size());
+  while (const std::size_t rows = reader->read(block)) {
+    for (std::size_t c = 0; c < columns.size(); ++c) columns[c] = block.column(c);
+    engine.push(columns, rows);
+    progress.update(reader->progress());
+  }
+  progress.finish();
+  return engine.finish();
 }
 
 }  // namespace railval::assessment

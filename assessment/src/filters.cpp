@@ -143,4 +143,128 @@ std::vector<double> filtfilt(const SosFilter& filter, std::span<const double> x,
           ext.begin() + static_cast<std::ptrdiff_t>(pad + n)};
 }
 
+std::size_t settling_samples(const SosFilter& filter, double ratio) {
+  double r = 0;  // largest pole radius
+  for (const Biquad& q : filter.sections) {
+    const double disc = q.a1 * q.a1 - 4 * q.a2;
+    if (disc < 0) {
+      r = std::max(r, std::sqrt(q.a2));  // complex pair: |z|^2 = a2
+    } else {
+      const double s = std::sqrt(disc);
+      r = std::max({r, std::abs((-q.a1 + s) / 2), std::abs((-q.a1 - s) / 2)});
+    }
+  }
+  if (!(r > 0)) return 16;
+  if (!(r < 1)) throw std::invalid_argument("filter is not stable (pole radius >= 1)");
+  return static_cast<std::size_t>(std::ceil(1.5 * std::log(ratio) / std::log(r))) + 16;
+}
+
+StreamingFiltfilt::StreamingFiltfilt(const SosFilter& filter, std::size_t pad, std::size_t margin)
+    : filter_(filter), pad_(pad), margin_(margin) {
+  if (pad_ == 0) {
+    const std::size_t minimum = 3 * (2 * filter.sections.size() + 1);
+    const double periods =
+        filter.lowest_corner_hz > 0 ? 3 * filter.fs_hz / filter.lowest_corner_hz : 0;
+    pad_ = std::max(minimum, static_cast<std::size_t>(std::ceil(periods)));
+  }
+  if (margin_ == 0) margin_ = settling_samples(filter, 1e-20);
+  chunk_ = std::max<std::size_t>(margin_, 4096);
+}
+
+double StreamingFiltfilt::forward(double x) {
+  double v = x;
+  for (std::size_t k = 0; k < filter_.sections.size(); ++k) {
+    const Biquad& q = filter_.sections[k];
+    State& s = state_[k];
+    const double out = q.b0 * v + s.z1;
+    s.z1 = q.b1 * v - q.a1 * out + s.z2;
+    s.z2 = q.b2 * v - q.a2 * out;
+    v = out;
+  }
+  return v;
+}
+
+void StreamingFiltfilt::start() {
+  // As filtfilt(): steady state for the first value of the odd reflection.
+  const double first = 2 * head_[0] - head_[pad_];
+  state_.assign(filter_.sections.size(), State{});
+  double u0 = first;
+  for (std::size_t k = 0; k < filter_.sections.size(); ++k) {
+    const Biquad& q = filter_.sections[k];
+    const double g = (q.b0 + q.b1 + q.b2) / (1 + q.a1 + q.a2);
+    const double y0 = g * u0;
+    state_[k].z2 = q.b2 * u0 - q.a2 * y0;
+    state_[k].z1 = q.b1 * u0 - q.a1 * y0 + state_[k].z2;
+    u0 = y0;
+  }
+  for (std::size_t k = pad_; k >= 1; --k) forward(2 * head_[0] - head_[k]);
+  started_ = true;
+}
+
+void StreamingFiltfilt::backward_chunk(bool last, std::vector<double>& out) {
+  // Backward pass over fwd_ from its end, starting in the steady state of
+  // its last value (as filtfilt() starts on the reversed signal).
+  const std::size_t n = fwd_.size();
+  if (n == 0) return;
+  scratch_.assign(fwd_.begin(), fwd_.end());
+  double u0 = scratch_.back();
+  for (const Biquad& q : filter_.sections) {
+    const double g = (q.b0 + q.b1 + q.b2) / (1 + q.a1 + q.a2);
+    const double y0 = g * u0;
+    double z2 = q.b2 * u0 - q.a2 * y0;
+    double z1 = q.b1 * u0 - q.a1 * y0 + z2;
+    for (std::size_t i = n; i-- > 0;) {
+      const double in = scratch_[i];
+      const double o = q.b0 * in + z1;
+      z1 = q.b1 * in - q.a1 * o + z2;
+      z2 = q.b2 * in - q.a2 * o;
+      scratch_[i] = o;
+    }
+    u0 = y0;
+  }
+  // The last call's fwd_ ends with the end reflection (pad_ values), not output.
+  const std::size_t keep = last ? n - pad_ : n - margin_;
+  out.insert(out.end(), scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(keep));
+  fwd_.erase(fwd_.begin(), fwd_.begin() + static_cast<std::ptrdiff_t>(keep));
+}
+
+void StreamingFiltfilt::push(std::span<const double> x, std::vector<double>& out) {
+  if (finished_) throw std::logic_error("StreamingFiltfilt: push after finish");
+  std::size_t i = 0;
+  if (!started_) {
+    while (i < x.size() && head_.size() < pad_ + 1) head_.push_back(x[i++]);
+    if (head_.size() < pad_ + 1) return;
+    start();
+    for (const double v : head_) {
+      fwd_.push_back(forward(v));
+      tail_.push_back(v);
+    }
+    head_.clear();
+    head_.shrink_to_fit();
+  }
+  for (; i < x.size(); ++i) {
+    fwd_.push_back(forward(x[i]));
+    tail_.push_back(x[i]);
+    if (tail_.size() >= 2 * (pad_ + 1)) {
+      tail_.erase(tail_.begin(), tail_.end() - static_cast<std::ptrdiff_t>(pad_ + 1));
+    }
+    if (fwd_.size() >= margin_ + chunk_) backward_chunk(false, out);
+  }
+}
+
+void StreamingFiltfilt::finish(std::vector<double>& out) {
+  if (finished_) return;
+  finished_ = true;
+  if (!started_) {  // shorter than pad + 1: filtfilt() caps the pad
+    const std::vector<double> y = filtfilt(filter_, head_, pad_);
+    out.insert(out.end(), y.begin(), y.end());
+    head_.clear();
+    return;
+  }
+  const std::size_t m = tail_.size();  // >= pad + 1
+  const double last = tail_[m - 1];
+  for (std::size_t k = 1; k <= pad_; ++k) fwd_.push_back(forward(2 * last - tail_[m - 1 - k]));
+  backward_chunk(true, out);
+}
+
 }  // namespace railval::assessment

@@ -82,17 +82,34 @@ std::filesystem::path settings_path_for(const std::filesystem::path& indices_csv
   return settings;
 }
 
+void refuse_overwriting_inputs(const AssessmentResult& result,
+                               const std::filesystem::path& indices_csv) {
+  const std::filesystem::path none;
+  const std::filesystem::path forces(result.source_name);
+  const std::filesystem::path& sections = result.options.sections ? *result.options.sections : none;
+  const std::filesystem::path& profile =
+      result.options.profile_file ? *result.options.profile_file : none;
+  for (const std::filesystem::path& output : {indices_csv, settings_path_for(indices_csv)}) {
+    acquisition::refuse_overwriting_inputs(output, {forces, sections, profile});
+  }
+}
+
 void write_indices(const AssessmentResult& result, const std::filesystem::path& indices_csv) {
+  refuse_overwriting_inputs(result, indices_csv);
   acquisition::AtomicOutput csv(indices_csv);
   acquisition::AtomicOutput settings(settings_path_for(indices_csv));
   write_text(csv, indices_csv_text(result));
   write_text(settings, settings_text(result));
-  settings.commit();
+  // The table first: if its rename fails, nothing has changed (an earlier
+  // run's pair stays intact). If the settings rename then fails, the new
+  // table is taken back, so no table is ever left without its settings, and
+  // an earlier run's settings file is never removed.
+  csv.commit();
   try {
-    csv.commit();
+    settings.commit();
   } catch (...) {
-    std::error_code ignored;  // leave neither file
-    std::filesystem::remove(settings.target(), ignored);
+    std::error_code ignored;
+    std::filesystem::remove(csv.target(), ignored);
     throw;
   }
 }

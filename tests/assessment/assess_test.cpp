@@ -4,10 +4,15 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <string>
+#include <utility>
 
 #include "railval/acquisition/input_error.hpp"
 #include "railval/acquisition/record_io.hpp"
+#include "railval/assessment/filters.hpp"
+#include "railval/assessment/safety_indices.hpp"
+#include "railval/assessment/sliding_window.hpp"
 #include "railval/assessment/sperling.hpp"
 #include "test_support.hpp"
 
@@ -239,6 +244,180 @@ TEST(AssessFile, ReadsRecordAndSectionsFiles) {
   EXPECT_THROW(assess_file(dir / "forces.csv", o), InputError);
 }
 
+// Tests the gb5599-1985 governing Q/P when a wheel never pushes toward the
+// track centre: the largest signed Q/P, i.e. negative (-10/50 = -0.2), not 0
+// and not the largest magnitude; W1.R (Q/P -0.8 throughout) reports -0.8.
+// Constant signals pass the zero-phase low-pass unchanged to rounding, hence 1e-9.
+TEST(AssessRecord, AllNegativeQpReportsLargestSignedValue) {
+  Record r = make_record(kFs, 2.0, true, kSpeed, kD0);
+  add_signal(r, "W1.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.R.P_kN", "kN", [](double) { return 50; });
+  // W1.L: Q/P from -0.2 (t < 1 s) to -0.6 (t >= 1 s): the largest signed value is -0.2.
+  add_signal(r, "W1.L.Q_kN", "kN", [](double t) { return t < 1 ? -10.0 : -30.0; });
+  add_signal(r, "W1.R.Q_kN", "kN", [](double) { return -40; });
+  AssessOptions o = options();
+  const auto dir = testing::scratch_dir("negative_qp");
+  testing::write_file(dir / "p.toml", "[forces]\nlowpass_hz = 0\n");  // exact step
+  o.profile_file = dir / "p.toml";
+  const AssessmentResult res = assess_record(r, o, {}, "mem");
+  const IndexRow& left = row(res, "W1.L", "derailment_coefficient");
+  EXPECT_NEAR(left.value, -0.2, 1e-12);
+  EXPECT_NEAR(*left.time_s, 0, 1e-12);  // first occurrence
+  EXPECT_EQ(left.verdict, "pass");
+  EXPECT_NEAR(row(res, "W1.R", "derailment_coefficient").value, -0.8, 1e-12);
+}
+
+// ---- streaming ---------------------------------------------------------------
+
+// A record long enough to cross the sample-rate span (10 000 samples) and
+// many blocks: 2 wheelsets with noisy forces (Q/P, ΔP/P̄, H all vary), a
+// brief wheel lift, and two carbody accelerations. fs 500 Hz, 40 s.
+Record streaming_record() {
+  Record r = make_record(kFs, 40.0, true, kSpeed, kD0);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0, 1);
+  auto noisy = [&](double level, double amplitude) {
+    return [&rng, &noise, level, amplitude](double t) {
+      return level + amplitude * (std::sin(0.7 * t) + 0.3 * noise(rng));
+    };
+  };
+  add_signal(r, "W1.L.P_kN", "kN", [&](double t) {
+    return (50 + 5 * std::sin(1.3 * t) + noise(rng)) * (1 - bump(t, 21.0, 0.05));
+  });
+  add_signal(r, "W1.R.P_kN", "kN", noisy(50, 5));
+  add_signal(r, "W1.L.Q_kN", "kN", noisy(10, 8));
+  add_signal(r, "W1.R.Q_kN", "kN", noisy(5, 8));
+  add_signal(r, "W2.L.P_kN", "kN", noisy(48, 6));
+  add_signal(r, "W2.R.P_kN", "kN", noisy(52, 6));
+  add_signal(r, "W2.L.Q_kN", "kN", noisy(-4, 6));
+  add_signal(r, "W2.R.Q_kN", "kN", noisy(7, 6));
+  add_signal(r, "CB1.acc_y", "m/s^2", [&](double t) {
+    return 0.3 * std::sin(2 * std::numbers::pi * 1.7 * t) * (1 + t / 40) + 0.05 * noise(rng);
+  });
+  add_signal(r, "CB1.acc_z", "m/s^2", [&](double t) {
+    return 0.4 * std::sin(2 * std::numbers::pi * 3.1 * t) + 0.05 * noise(rng);
+  });
+  return r;
+}
+
+std::vector<Section> streaming_sections() {
+  return {{kD0, kD0 + 300, SectionKind::kStraight, std::nullopt, "S1_straight"},
+          {kD0 + 300, kD0 + 500, SectionKind::kTransition, std::nullopt, "S2_transition"},
+          {kD0 + 500, kD0 + 900, SectionKind::kCurve, 600.0, "S3_curve_R600"}};
+}
+
+void expect_same_rows(const AssessmentResult& a, const AssessmentResult& b, double rel) {
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t k = 0; k < a.rows.size(); ++k) {
+    const IndexRow& x = a.rows[k];
+    const IndexRow& y = b.rows[k];
+    const std::string what = x.item + " " + x.index + " " + x.section;
+    EXPECT_EQ(x.item, y.item);
+    EXPECT_EQ(x.index, y.index);
+    EXPECT_EQ(x.section, y.section);
+    EXPECT_EQ(x.verdict, y.verdict) << what;
+    EXPECT_EQ(x.limit, y.limit) << what;
+    EXPECT_EQ(x.limit2, y.limit2) << what;
+    if (rel == 0) {
+      EXPECT_EQ(x.value, y.value) << what;
+    } else {
+      EXPECT_NEAR(x.value, y.value, rel * std::abs(y.value)) << what;
+    }
+    EXPECT_EQ(x.time_s, y.time_s) << what;
+    EXPECT_EQ(x.distance_m, y.distance_m) << what;
+    EXPECT_EQ(x.speed_kmh, y.speed_kmh) << what;
+  }
+}
+
+// Tests that assess_file, streaming a CSV (and an HDF5 file) written from a
+// record in blocks of 257 rows, gives rows identical in every field to
+// assess_record on that record with the same block size, for a peak profile
+// (gb5599-1985 with 5 s Sperling windows) and a percentile profile with
+// sliding means and a band-pass acceleration filter (en14363 plus Sperling).
+// Both files round-trip doubles exactly and both paths run the same engine,
+// so equality is exact.
+TEST(AssessFile, StreamingEqualsInMemoryAssessment) {
+  const auto dir = testing::scratch_dir("streaming_equal");
+  const Record rec = streaming_record();
+  acquisition::write_record(dir / "forces.csv", rec);
+  acquisition::write_record(dir / "forces.h5", rec);
+  testing::write_file(dir / "sections.csv",
+                      "start_m,end_m,kind,radius_m\n100.013,400.013,straight,\n"
+                      "400.013,600.013,transition,\n600.013,1000.013,curve,600\n");
+  testing::write_file(dir / "gb.toml", "[sperling]\nwindow_s = 5.0\noverlap = 0.5\n");
+  testing::write_file(dir / "en.toml",
+                      "[sperling]\nenabled = true\nwindow_s = 6.0\noverlap = 0.25\n"
+                      "grades_freight = [3.5, 4.0, 4.25]\n");
+  for (const auto& [standard, profile] :
+       {std::pair{"gb5599-1985", "gb.toml"}, std::pair{"en14363", "en.toml"}}) {
+    AssessOptions o = options(standard);
+    o.profile_file = dir / profile;
+    o.block_rows = 257;
+    const AssessmentResult in_memory = assess_record(rec, o, streaming_sections(), "mem");
+    o.sections = dir / "sections.csv";
+    for (const char* file : {"forces.csv", "forces.h5"}) {
+      SCOPED_TRACE(std::string(standard) + " " + file);
+      const AssessmentResult streamed = assess_file(dir / file, o);
+      EXPECT_EQ(streamed.samples, rec.rows());
+      EXPECT_EQ(streamed.sample_rate_hz, in_memory.sample_rate_hz);
+      expect_same_rows(streamed, in_memory, 0);
+    }
+    bool lift = false;
+    for (const IndexRow& x : in_memory.rows) lift = lift || x.index == "wheel_lift";
+    EXPECT_TRUE(lift);  // W1.L's P dips to 0 at t = 21 s: the lift path is exercised too
+  }
+}
+
+// Tests that the block size changes nothing but rounding: blocks of 257,
+// 1000 and 8192 rows (whole record at once: 20 001 rows > 8192) give the
+// same rows; values within 1e-12 relative (the filters' backward passes
+// start at different places, an effect decayed below 1e-20), locations
+// identical.
+TEST(AssessRecord, BlockSizeDoesNotChangeResults) {
+  const Record rec = streaming_record();
+  AssessOptions o = options("gb5599-2019");
+  const AssessmentResult reference = assess_record(rec, o, streaming_sections(), "mem");
+  for (const std::size_t rows : {std::size_t{257}, std::size_t{1000}, std::size_t{100000}}) {
+    o.block_rows = rows;
+    SCOPED_TRACE(rows);
+    expect_same_rows(assess_record(rec, o, streaming_sections(), "mem"), reference, 1e-12);
+  }
+}
+
+// Tests the streaming engine against the whole-record computation built from
+// the public building blocks (filtfilt over the whole record, Q/P, the 2 m
+// sliding mean, the percentile): the en14363 Q/P per section of W1.L agrees
+// within 1e-9 relative (whole-record vs block-wise filtfilt, see
+// StreamingFiltfilt) and is located at the same sample.
+TEST(AssessRecord, StreamingEqualsWholeRecordComputation) {
+  const Record rec = streaming_record();
+  AssessOptions o = options("en14363");
+  o.block_rows = 333;
+  const AssessmentResult res = assess_record(rec, o, streaming_sections(), "mem");
+  const StandardProfile p = builtin_profile("en14363");
+  const SosFilter lp = butterworth_lowpass(p.forces.filter_order, p.forces.lowpass_hz, kFs);
+  const auto qp =
+      derailment_coefficient(filtfilt(lp, rec.column("W1.L.P_kN")),
+                             filtfilt(lp, rec.column("W1.L.Q_kN")), p.forces.lift_threshold_kN);
+  const SlidingMean sm = sliding_mean_by_distance(
+      rec.column("distance_m"), qp, p.forces.sliding_window_m, p.forces.sliding_step_m);
+  for (const Section& section : streaming_sections()) {
+    std::vector<double> values;
+    std::vector<std::size_t> where;
+    for (std::size_t k = 0; k < sm.value.size(); ++k) {
+      if (!section.contains(sm.centre_m[k])) continue;
+      values.push_back(sm.value[k]);
+      where.push_back(sm.sample[k]);
+    }
+    const auto g = governing_value(values, Statistic::kPercentile, false, p.forces.percentile_high,
+                                   p.forces.percentile_low);
+    ASSERT_TRUE(g.has_value());
+    const IndexRow& r = row(res, "W1.L", "derailment_coefficient", section.label);
+    EXPECT_NEAR(r.value, g->value, 1e-9 * std::abs(g->value)) << section.label;
+    EXPECT_EQ(*r.time_s, rec.column("time_s")[where[g->index]]) << section.label;
+  }
+}
+
 // ---- bad input -------------------------------------------------------------
 
 void expect_input_error(const Record& rec, const AssessOptions& o, const std::vector<Section>& s,
@@ -271,6 +450,25 @@ TEST(AssessRecordBadInput, NoForceOrAccelerationChannels) {
   Record r = make_record(kFs, 1.0, true);
   add_signal(r, "W1.L.eps_P", "ue", [](double) { return 5; });
   expect_input_error(r, options(), {}, {"forces.csv", "found none"});
+}
+
+// Tests that a strain record (not yet converted) is refused naming the file
+// and its first strain channel, also when it has accelerations beside.
+TEST(AssessRecordBadInput, StrainBridgesWithoutForcesNeedConvert) {
+  Record r = make_record(200, 20.0, true);
+  add_signal(r, "CB1.acc_y", "m/s^2", [](double t) { return std::sin(t); });
+  add_signal(r, "W1.L.eps_P", "ue", [](double) { return 5; });
+  add_signal(r, "W1.L.eps_Q", "ue", [](double) { return 5; });
+  expect_input_error(r, options(), {},
+                     {"forces.csv", "W1.L.eps_P", "strain bridges, not forces", "railval convert"});
+}
+
+// Tests that forces of one bridge group (W1.L.P_kN.g2) are refused by name
+// rather than skipped: they must be combined into one force per wheel first.
+TEST(AssessRecordBadInput, GroupedForceChannelsRefused) {
+  Record r = wheelset_record(true);
+  add_signal(r, "W1.L.P_kN.g2", "kN", [](double) { return 50; });
+  expect_input_error(r, options(), {}, {"forces.csv", "W1.L.P_kN.g2", "combined"});
 }
 
 TEST(AssessRecordBadInput, StaticAxleLoadNotPositive) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <span>
 #include <vector>
 
 namespace railval::assessment {
@@ -99,6 +101,68 @@ TEST(Filtfilt, SquaresTheMagnitude) {
   }
   const auto y = filtfilt(butterworth_lowpass(4, fc, kFs), x);
   for (std::size_t i = 2000; i < 3000; ++i) ASSERT_NEAR(y[i], 0.5 * x[i], 1e-6) << i;
+}
+
+// Feeds x to a StreamingFiltfilt in pieces of `piece` samples.
+std::vector<double> streamed(const SosFilter& f, const std::vector<double>& x, std::size_t piece) {
+  StreamingFiltfilt s(f);
+  std::vector<double> y;
+  for (std::size_t i = 0; i < x.size(); i += piece) {
+    s.push(std::span<const double>(x).subspan(i, std::min(piece, x.size() - i)), y);
+  }
+  s.finish(y);
+  return y;
+}
+
+std::vector<double> random_signal(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0, 1);
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = 10 + std::sin(0.001 * static_cast<double>(i)) + noise(rng);
+  return x;
+}
+
+// Tests the block-wise zero-phase filter against whole-signal filtfilt on a
+// random signal across many block boundaries (257-sample pieces, so chunk
+// ends fall at arbitrary places): equal within 1e-9 of the signal's scale.
+// The only difference is the backward pass's start at the end of each chunk,
+// whose effect has decayed by 1e-20 after the margin; 1e-9 leaves room for
+// rounding only. The last chunk runs exactly the whole-signal operations.
+TEST(StreamingFiltfilt, EqualsWholeSignalFiltfiltAcrossBlocks) {
+  const std::vector<double> x = random_signal(60000, 7);
+  for (const SosFilter& f : {butterworth_lowpass(4, 50, 2000), butterworth_lowpass(8, 20, 500),
+                             butterworth_bandpass(4, 0.4, 10, 200)}) {
+    const std::vector<double> whole = filtfilt(f, x);
+    for (const std::size_t piece : {std::size_t{257}, std::size_t{1}, std::size_t{100000}}) {
+      const std::vector<double> y = streamed(f, x, piece);
+      ASSERT_EQ(y.size(), x.size());
+      double worst = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(y[i] - whole[i]));
+      EXPECT_LT(worst, 1e-9 * 10) << "piece " << piece;
+      EXPECT_EQ(y.back(), whole.back());  // last chunk: the same operations
+    }
+  }
+}
+
+// Tests a signal shorter than the end padding: whole-signal filtfilt (with its
+// capped pad) is used, bit-identical.
+TEST(StreamingFiltfilt, ShortSignalIsExact) {
+  const SosFilter f = butterworth_lowpass(4, 50, 2000);
+  const std::vector<double> x = random_signal(40, 3);
+  EXPECT_EQ(streamed(f, x, 7), filtfilt(f, x));
+  EXPECT_TRUE(streamed(f, {}, 7).empty());
+}
+
+// Tests the margin: the slowest pole of a 4th-order 50 Hz low-pass at 2 kHz
+// has radius r = |exp(s T)| with Re s = -2 pi 50 sin(pi/8) (analog pole,
+// bilinear warping changes it by < 1 %), so r^n = 1e-20 needs n ~ 46/0.1203 =
+// 383 samples; times 1.5 plus 16 gives ~590. Checked within 3 %.
+TEST(StreamingFiltfilt, MarginFollowsSlowestPole) {
+  const double sigma = 2 * std::numbers::pi * 50 * std::sin(std::numbers::pi / 8) / 2000;
+  const double expected = 1.5 * std::log(1e20) / sigma + 16;
+  EXPECT_NEAR(static_cast<double>(settling_samples(butterworth_lowpass(4, 50, 2000), 1e-20)),
+              expected, 0.03 * expected);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "railval/acquisition/input_error.hpp"
 #include "railval/assessment/assess.hpp"
 #include "test_support.hpp"
 
@@ -94,6 +95,47 @@ TEST(WriteIndices, FailureLeavesNeitherFile) {
   }
   EXPECT_ANY_THROW(write_indices(small_result(), dir / "missing_dir" / "INDICES.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir / "missing_dir"));
+}
+
+// Tests the write order: when the table cannot be placed (its target is a
+// directory), an earlier run's settings file is left untouched; when the
+// settings cannot be placed, the new table is taken back (no table without
+// its settings).
+TEST(WriteIndices, FailureNeverRemovesAnEarlierRunsFiles) {
+  const auto dir = testing::scratch_dir("indices_keep_old");
+  testing::write_file(dir / "INDICES.settings.toml", "# earlier run\n");
+  std::filesystem::create_directories(dir / "INDICES.csv" / "occupied");
+  EXPECT_ANY_THROW(write_indices(small_result(), dir / "INDICES.csv"));
+  EXPECT_EQ(read_text(dir / "INDICES.settings.toml"), "# earlier run\n");
+
+  std::filesystem::create_directories(dir / "B.settings.toml" / "occupied");
+  EXPECT_ANY_THROW(write_indices(small_result(), dir / "B.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "B.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "B.settings.toml" / "occupied"));
+}
+
+// Tests that an output (table or settings) that is an input is refused and
+// the input is unchanged: the force record (same file), the profile file (as
+// the settings path), and a sections file named by a path that does not
+// exist yet (lexical comparison).
+TEST(WriteIndices, RefusesToOverwriteAnInput) {
+  const auto dir = testing::scratch_dir("indices_inputs");
+  testing::write_file(dir / "forces.csv", "time_s\n0\n");
+  AssessmentResult r = small_result();
+  r.source_name = (dir / "forces.csv").string();
+  EXPECT_THROW(write_indices(r, dir / "." / "forces.csv"), InputError);
+  EXPECT_EQ(read_text(dir / "forces.csv"), "time_s\n0\n");
+
+  testing::write_file(dir / "X.settings.toml", "[forces]\n");
+  r.options.profile_file = dir / "X.settings.toml";
+  EXPECT_THROW(write_indices(r, dir / "X.csv"), InputError);
+  EXPECT_EQ(read_text(dir / "X.settings.toml"), "[forces]\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "X.csv"));
+
+  r.options.profile_file.reset();
+  r.options.sections = dir / "sub" / ".." / "S.csv";
+  EXPECT_THROW(write_indices(r, dir / "S.csv"), InputError);
+  EXPECT_NO_THROW(write_indices(r, dir / "INDICES.csv"));
 }
 
 TEST(AssessmentResult, TableListsRowsAndPassState) {

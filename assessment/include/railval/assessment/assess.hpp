@@ -31,6 +31,13 @@ struct AssessOptions {
   // Largest relative deviation of one time step from the mean step; filters
   // and FFTs need a uniform time base.
   double time_step_tolerance = 0.01;
+  // Rows per block: the record is assessed as a stream of blocks of this many
+  // rows (assess_file reads it so; assess_record feeds its columns so), in
+  // memory that does not grow with the record length (docs/formats.md).
+  // Results do not depend on it beyond rounding (tested to 1e-12 relative).
+  std::size_t block_rows = 8192;
+  // Progress on stderr while reading (assess_file; only when it is a terminal).
+  bool progress = false;
 
   // Explains the first bad option ("" when all are fine).
   std::string validate() const;
@@ -70,11 +77,13 @@ struct AssessmentResult {
   std::string format_table() const;
 };
 
-// Reads the force record (CSV or HDF5) and the optional sections file of
-// options.sections, then assess_record().
+// Streams the force record (CSV or HDF5) in blocks of options.block_rows
+// after reading the optional sections file of options.sections; gives the
+// same rows as assess_record() on the record read whole with the same options.
 AssessmentResult assess_file(const std::filesystem::path& forces, const AssessOptions& options);
 
-// Assesses an in-memory record; `source_name` names it in messages. Bad input
+// Assesses an in-memory record, fed to the same streaming engine in blocks of
+// options.block_rows; `source_name` names it in messages. Bad input
 // (options, missing channels, non-uniform time, sections without distance_m,
 // profile overrides) throws InputError.
 AssessmentResult assess_record(const acquisition::Record& record, const AssessOptions& options,
@@ -82,8 +91,17 @@ AssessmentResult assess_record(const acquisition::Record& record, const AssessOp
                                const std::string& source_name);
 
 // Writes INDICES.csv and, beside it, the settings used (INDICES.csv →
-// INDICES.settings.toml), both through AtomicOutput: on failure neither is left.
+// INDICES.settings.toml), both through AtomicOutput: on failure neither new
+// file is left, and an earlier run's files are never removed. Refuses
+// (InputError) to write over an input (refuse_overwriting_inputs).
 void write_indices(const AssessmentResult& result, const std::filesystem::path& indices_csv);
+
+// Throws InputError when the indices CSV or its settings file is the same
+// file as an input of `result` (the force record named by source_name, the
+// sections file, the profile file): inputs are never overwritten.
+// write_indices() calls it first.
+void refuse_overwriting_inputs(const AssessmentResult& result,
+                               const std::filesystem::path& indices_csv);
 
 // The settings file path for an indices CSV path.
 std::filesystem::path settings_path_for(const std::filesystem::path& indices_csv);

@@ -10,6 +10,7 @@
 // filter; the docs state which is applied.
 
 #include <complex>
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -49,5 +50,57 @@ std::vector<double> filter_forward(const SosFilter& filter, std::span<const doub
 // corner, at least 3 (2 n_sections + 1), at most x.size() - 1.
 std::vector<double> filtfilt(const SosFilter& filter, std::span<const double> x,
                              std::size_t pad = 0);
+
+// filtfilt() of a signal that arrives in pieces, in memory bounded by the
+// filter (not by the signal's length). The forward pass runs causally across
+// pieces, exactly as filtfilt() runs it. The backward pass runs over chunks
+// of the forward output, each extended by `margin` samples of forward output
+// beyond its end; the backward pass starts there in the steady state of that
+// sample, and the error of that start decays as r^margin, r the largest pole
+// radius. The default margin is settling_samples(filter, 1e-20), so the
+// outputs equal whole-signal filtfilt() to rounding. The signal's true ends are handled exactly
+// as filtfilt() does (odd reflection over `pad`, steady-state start); the
+// last chunk is bit-identical to filtfilt().
+//
+//   StreamingFiltfilt f(filter);
+//   std::vector<double> y;
+//   for (each piece x) f.push(x, y);   // appends the outputs that are final
+//   f.finish(y);                       // y == filtfilt(filter, whole x)
+class StreamingFiltfilt {
+ public:
+  explicit StreamingFiltfilt(const SosFilter& filter, std::size_t pad = 0, std::size_t margin = 0);
+  // Appends to `out` the filtered values of the next samples that are final.
+  void push(std::span<const double> x, std::vector<double>& out);
+  // End of signal: appends the remaining filtered values.
+  void finish(std::vector<double>& out);
+  std::size_t margin() const { return margin_; }
+  // Samples held back at most (output delay), independent of the signal length.
+  std::size_t max_delay() const { return margin_ + chunk_ + pad_ + 1; }
+
+ private:
+  struct State {
+    double z1 = 0, z2 = 0;
+  };
+  void start();
+  double forward(double x);
+  void backward_chunk(bool last, std::vector<double>& out);
+
+  SosFilter filter_;
+  std::size_t pad_ = 0;
+  std::size_t margin_ = 0;
+  std::size_t chunk_ = 0;
+  bool started_ = false;
+  bool finished_ = false;
+  std::vector<double> head_;     // raw samples before the start (pad + 1 needed)
+  std::vector<double> tail_;     // last pad + 1 raw samples (end reflection)
+  std::vector<State> state_;     // forward state per section
+  std::vector<double> fwd_;      // forward output not yet finalised
+  std::vector<double> scratch_;  // backward pass
+};
+
+// Samples after which the slowest pole of `filter` has decayed by `ratio`
+// (r^n <= ratio), times 1.5 and plus 16 for the polynomial factor of the
+// cascade's transient.
+std::size_t settling_samples(const SosFilter& filter, double ratio);
 
 }  // namespace railval::assessment
