@@ -1,6 +1,7 @@
 railval_add_module(assessment
   SOURCES
     src/assess.cpp
+    src/assessment_engine.cpp
     src/filters.cpp
     src/indices_output.cpp
     src/percentile.cpp
