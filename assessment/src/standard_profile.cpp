@@ -8,9 +8,12 @@
 #include <utility>
 
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/toml_type_name.hpp"
 
 namespace railval::assessment {
 namespace {
+
+using acquisition::toml_type_name;
 
 // Built-in profiles as data, in the profile-file schema. Values from
 // DOMAIN.md §3 (secondary sources) carry "(verify)"; docs/formats.md
@@ -194,7 +197,7 @@ class KeyReader {
     on(key, [&](const toml::node& node, const std::string& full) {
       const auto v = node.is_number() ? node.value<double>() : std::nullopt;
       if (!v || !std::isfinite(*v))
-        fail(full, fmt::format("expected a number, got {}", type(node)));
+        fail(full, fmt::format("expected a number, got {}", toml_type_name(node)));
       if (*v < min || (min_open && *v == min) || *v > max) {
         fail(full, fmt::format("expected a value in {}{}, {}], got {}", min_open ? "(" : "[", min,
                                max, *v));
@@ -205,7 +208,7 @@ class KeyReader {
   void integer(std::string_view key, int& out, int min, int max) {
     on(key, [&](const toml::node& node, const std::string& full) {
       const auto v = node.is_integer() ? node.value<std::int64_t>() : std::nullopt;
-      if (!v) fail(full, fmt::format("expected an integer, got {}", type(node)));
+      if (!v) fail(full, fmt::format("expected an integer, got {}", toml_type_name(node)));
       if (*v < min || *v > max) {
         fail(full, fmt::format("expected an integer in [{}, {}], got {}", min, max, *v));
       }
@@ -216,13 +219,14 @@ class KeyReader {
     on(key, [&](const toml::node& node, const std::string& full) {
       const auto v = node.value<bool>();
       if (!node.is_boolean() || !v)
-        fail(full, fmt::format("expected true or false, got {}", type(node)));
+        fail(full, fmt::format("expected true or false, got {}", toml_type_name(node)));
       out = *v;
     });
   }
   void text(std::string_view key, std::string& out) {
     on(key, [&](const toml::node& node, const std::string& full) {
-      if (!node.is_string()) fail(full, fmt::format("expected a string, got {}", type(node)));
+      if (!node.is_string())
+        fail(full, fmt::format("expected a string, got {}", toml_type_name(node)));
       out = *node.value<std::string>();
     });
   }
@@ -263,7 +267,7 @@ class KeyReader {
     on(key, [&](const toml::node& node, const std::string& full) {
       const toml::array* array = node.as_array();
       if (array == nullptr)
-        fail(full, fmt::format("expected an array of 3 numbers, got {}", type(node)));
+        fail(full, fmt::format("expected an array of 3 numbers, got {}", toml_type_name(node)));
       std::vector<double> values;
       for (const toml::node& element : *array) {
         const auto v = element.is_number() ? element.value<double>() : std::nullopt;
@@ -280,7 +284,7 @@ class KeyReader {
   void table(std::string_view key, const std::function<void(KeyReader&)>& read) {
     on(key, [&](const toml::node& node, const std::string& full) {
       const toml::table* sub = node.as_table();
-      if (sub == nullptr) fail(full, fmt::format("expected a table, got {}", type(node)));
+      if (sub == nullptr) fail(full, fmt::format("expected a table, got {}", toml_type_name(node)));
       KeyReader reader(*sub, full + ".", source_);
       read(reader);
       reader.finish();
@@ -304,28 +308,10 @@ class KeyReader {
   [[noreturn]] void fail(const std::string& key, std::string_view what) const {
     throw_input_error({.file = source_, .row = 0, .channel = key}, what);
   }
-  static std::string type(const toml::node& node) {
-    switch (node.type()) {
-      case toml::node_type::table:
-        return "a table";
-      case toml::node_type::array:
-        return "an array";
-      case toml::node_type::string:
-        return "a string";
-      case toml::node_type::integer:
-        return "an integer";
-      case toml::node_type::floating_point:
-        return "a float";
-      case toml::node_type::boolean:
-        return "a boolean";
-      default:
-        return "a date/time";
-    }
-  }
   static std::string describe(const toml::node& node) {
     if (node.is_string()) return fmt::format("\"{}\"", *node.value<std::string>());
     if (node.is_number()) return fmt::format("{}", *node.value<double>());
-    return type(node);
+    return std::string(toml_type_name(node));
   }
 
   const toml::table& table_;

@@ -16,6 +16,7 @@
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/toml_type_name.hpp"
 #include "railval/calibration/load_steps.hpp"
 
 namespace railval::calibration {
@@ -55,30 +56,7 @@ std::string toml_string(std::string_view s) {
 
 // ---------------------------------------------------------------- reading
 
-std::string_view type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "nothing";
-  }
-}
+using acquisition::toml_type_name;
 
 // Reads values of one TOML table, naming keys as "<prefix><key>" in errors.
 class TableReader {
@@ -105,7 +83,8 @@ class TableReader {
   std::string string(std::string_view k) const {
     const toml::node& node = require(k, "a string");
     const auto* s = node.as_string();
-    if (s == nullptr) fail(k, &node, fmt::format("expected a string, got {}", type_name(node)));
+    if (s == nullptr)
+      fail(k, &node, fmt::format("expected a string, got {}", toml_type_name(node)));
     return s->get();
   }
 
@@ -121,7 +100,8 @@ class TableReader {
     const std::string expected = fmt::format("an integer in [{}, {}]", lo, hi);
     const toml::node& node = require(k, expected);
     const auto* i = node.as_integer();
-    if (i == nullptr) fail(k, &node, fmt::format("expected {}, got {}", expected, type_name(node)));
+    if (i == nullptr)
+      fail(k, &node, fmt::format("expected {}, got {}", expected, toml_type_name(node)));
     const std::int64_t v = i->get();
     if (v < lo || v > hi) fail(k, &node, fmt::format("expected {}, got {}", expected, v));
     return v;
@@ -130,7 +110,7 @@ class TableReader {
   const toml::table& table(std::string_view k) const {
     const toml::node& node = require(k, "a table");
     const auto* t = node.as_table();
-    if (t == nullptr) fail(k, &node, fmt::format("expected a table, got {}", type_name(node)));
+    if (t == nullptr) fail(k, &node, fmt::format("expected a table, got {}", toml_type_name(node)));
     return *t;
   }
 
@@ -153,7 +133,7 @@ class TableReader {
     } else if (const auto* i = node.as_integer()) {
       v = static_cast<double>(i->get());
     } else {
-      fail(k, &node, fmt::format("expected a finite number, got {}", type_name(node)));
+      fail(k, &node, fmt::format("expected a finite number, got {}", toml_type_name(node)));
     }
     if (!std::isfinite(v)) fail(k, &node, fmt::format("expected a finite number, got {}", v));
     return v;
@@ -266,7 +246,7 @@ Calibration calibration_from_table(const toml::table& root, const std::string& f
            fmt::format("expected {} (the only version this program reads), got {}",
                        kCalibrationSchemaVersion,
                        version.is_integer() ? std::to_string(version.as_integer()->get())
-                                            : std::string(type_name(version))));
+                                            : std::string(toml_type_name(version))));
   }
   Calibration cal;
   cal.strain_unit = r.string("strain_unit");
@@ -312,7 +292,7 @@ Calibration calibration_from_table(const toml::table& root, const std::string& f
   if (arr == nullptr || arr->empty()) {
     r.fail("matrix", &mnode,
            fmt::format("expected one or more [[matrix]] tables, got {}",
-                       arr == nullptr ? type_name(mnode) : "an empty array"));
+                       arr == nullptr ? toml_type_name(mnode) : "an empty array"));
   }
   std::set<std::tuple<int, char, std::string, bool, double>> seen;
   std::set<std::tuple<int, char, std::string, bool>> angle_kind;
@@ -321,8 +301,9 @@ Calibration calibration_from_table(const toml::table& root, const std::string& f
     const auto* t = element.as_table();
     const std::string key = fmt::format("matrix[{}]", i + 1);
     if (t == nullptr) {
-      throw_input_error({file, static_cast<std::int64_t>(element.source().begin.line), key},
-                        fmt::format("expected a [[matrix]] table, got {}", type_name(element)));
+      throw_input_error(
+          {file, static_cast<std::int64_t>(element.source().begin.line), key},
+          fmt::format("expected a [[matrix]] table, got {}", toml_type_name(element)));
     }
     WheelCalibration m = read_matrix(*t, file, i, cal);
     const bool has_angle = m.angle_deg.has_value();
