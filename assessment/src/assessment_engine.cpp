@@ -205,6 +205,14 @@ AssessmentEngine::AssessmentEngine(const RecordHeader& header, const AssessOptio
       n_h_ = wheelsets_.size();
     }
     peak_.assign(series_.size(), std::vector<PeakAccumulator>(slots()));
+    if (profile_->derailment.enabled && profile_->derailment.impulse_rule()) {
+      ImpulseTracker t;
+      t.touched.assign(slots(), 0);
+      t.holds.assign(slots(), 0);
+      t.failed.assign(slots(), 0);
+      t.governing.assign(slots(), std::numeric_limits<double>::quiet_NaN());
+      impulse_.assign(n_qp_, t);
+    }
     point_values_.resize(series_.size());
     const ForceProcessing& f = profile.forces;
     if (f.sliding_window_m > 0) {
@@ -456,10 +464,13 @@ void AssessmentEngine::consume(std::size_t rows) {
 void AssessmentEngine::add_point(double position, const Loc& loc, std::span<const double> values) {
   const ForceProcessing& f = profile_->forces;
   if (f.statistic == Statistic::kPeak) {
+    for (std::size_t s = 0; s < impulse_.size(); ++s) impulse_sample(s, position, values[s]);
     for (std::size_t slot = 0; slot < slots(); ++slot) {
       if (!in_slot(slot, position)) continue;
       for (std::size_t s = 0; s < series_.size(); ++s) {
-        peak_[s][slot].add(values[s], series_[s].two_sided, loc);
+        const bool governing = peak_[s][slot].add(values[s], series_[s].two_sided, loc);
+        // A new governing value above the limit belongs to the exceedance in progress.
+        if (governing && s < impulse_.size()) impulse_[s].holds[slot] = impulse_[s].count > 0;
       }
     }
     return;
@@ -467,6 +478,40 @@ void AssessmentEngine::add_point(double position, const Loc& loc, std::span<cons
   point_position_.push_back(position);
   point_loc_.push_back(loc);
   for (std::size_t s = 0; s < series_.size(); ++s) point_values_[s].push_back(values[s]);
+}
+
+// One Q/P sample of series s for the short-impulse rule: extends the
+// exceedance in progress (value above the first limit) or closes it.
+void AssessmentEngine::impulse_sample(std::size_t s, double position, double value) {
+  ImpulseTracker& t = impulse_[s];
+  if (value > *profile_->derailment.limits.limit) {  // NaN (wheel lift) is not above
+    ++t.count;
+    t.peak = std::max(t.peak, value);
+    for (std::size_t slot = 0; slot < slots(); ++slot) {
+      if (in_slot(slot, position)) t.touched[slot] = 1;
+    }
+  } else {
+    impulse_close(t);
+  }
+}
+
+// Ends the exceedance in progress: t = samples / fs; it passes when
+// t < impulse_max_s (relative 1e-9 slack, so 25 samples at 500 Hz count as
+// 0.05 s, not shorter) and peak <= c / t; otherwise every slot it touched fails.
+void AssessmentEngine::impulse_close(ImpulseTracker& t) const {
+  if (t.count == 0) return;
+  const DerailmentSettings& d = profile_->derailment;
+  const double duration = static_cast<double>(t.count) / result_.sample_rate_hz;
+  const bool accepted =
+      duration < *d.impulse_max_s * (1 - 1e-9) && t.peak <= *d.impulse_c / duration;
+  for (std::size_t slot = 0; slot < t.touched.size(); ++slot) {
+    if (t.touched[slot] && !accepted) t.failed[slot] = 1;
+    if (t.holds[slot]) t.governing[slot] = duration;
+    t.touched[slot] = 0;
+    t.holds[slot] = 0;
+  }
+  t.count = 0;
+  t.peak = 0;
 }
 
 // As sliding_mean_by_distance(), one sample at a time: windows of length
@@ -570,6 +615,7 @@ AssessmentResult AssessmentEngine::finish() {
                           std::to_string(profile.sperling.window_s) + " s (" +
                           std::to_string(window_samples_) + " samples)");
   }
+  for (ImpulseTracker& t : impulse_) impulse_close(t);
 
   auto force_rows = [&](std::size_t s) {
     for (std::size_t slot = 0; slot < slots(); ++slot) {
@@ -597,6 +643,23 @@ AssessmentResult AssessmentEngine::finish() {
       row.limit = series_[s].limits.limit;
       row.limit2 = series_[s].limits.limit2;
       row.verdict = verdict_for_limit(row.value, row.limit);
+      if (s < impulse_.size() && row.verdict == "fail") {
+        // Above the limit: report the governing exceedance's duration, and
+        // pass when every exceedance in the slot was a short impulse within c/t.
+        const ImpulseTracker& t = impulse_[s];
+        IndexRow impulse = base_row({series_[s].item, "derailment_impulse", "s", false, {}}, slot);
+        impulse.value = t.governing[slot];
+        impulse.time_s = row.time_s;
+        impulse.distance_m = row.distance_m;
+        impulse.speed_kmh = row.speed_kmh;
+        impulse.limit = profile.derailment.impulse_max_s;
+        impulse.limit2 = *profile.derailment.impulse_c / t.governing[slot];
+        impulse.verdict = "n/a";
+        if (!t.failed[slot]) row.verdict = "pass";
+        result_.rows.push_back(std::move(row));
+        result_.rows.push_back(std::move(impulse));
+        continue;
+      }
       result_.rows.push_back(std::move(row));
     }
   };

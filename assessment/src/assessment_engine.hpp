@@ -153,6 +153,9 @@ class AssessmentEngine {
   std::size_t n_qp_ = 0, n_dp_ = 0, n_h_ = 0;
   std::vector<std::vector<PeakAccumulator>> peak_;  // [series][slot]
   std::vector<std::vector<LiftAccumulator>> lift_;  // [wheel][slot]
+  std::vector<ImpulseTracker> impulse_;             // [Q/P series] when the rule applies
+  void impulse_sample(std::size_t series, double position, double value);
+  void impulse_close(ImpulseTracker& tracker) const;
   // Percentile statistic: every point.
   std::vector<double> point_position_;
   std::vector<Loc> point_loc_;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <vector>
 
 namespace railval::assessment::detail {
 
@@ -22,15 +23,31 @@ struct PeakAccumulator {
   bool any = false;
   double value = 0;
   Loc loc;
-  void add(double x, bool two_sided, const Loc& where) {
-    if (std::isnan(x)) return;
+  // True when x became the governing value.
+  bool add(double x, bool two_sided, const Loc& where) {
+    if (std::isnan(x)) return false;
     const double v = two_sided ? std::abs(x) : x;
     if (!any || v > value) {
       any = true;
       value = v;
       loc = where;
+      return true;
     }
+    return false;
   }
+};
+
+// Short-impulse rule of the derailment coefficient (DerailmentSettings): the
+// exceedance of the limit in progress (it may span blocks) and, per slot,
+// whether a failing exceedance touched it and the duration of the exceedance
+// holding its governing value.
+struct ImpulseTracker {
+  std::size_t count = 0;          // samples of the exceedance in progress
+  double peak = 0;                // its largest Q/P
+  std::vector<char> touched;      // [slot] it has samples in the slot
+  std::vector<char> holds;        // [slot] it holds the slot's governing value
+  std::vector<char> failed;       // [slot] a failing exceedance touched the slot
+  std::vector<double> governing;  // [slot] duration of the governing exceedance [s]; NaN none
 };
 
 struct LiftAccumulator {

@@ -70,7 +70,7 @@ std::string settings_text(const AssessmentResult& result) {
   std::ostringstream text;
   text << "# Settings used by railval assess. The profile keys (all but [run]) can be\n"
           "# given back as --profile-file to repeat the assessment.\n"
-       << root << "\n";
+       << to_toml_text(root);
   return text.str();
 }
 

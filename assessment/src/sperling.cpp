@@ -35,7 +35,8 @@ double sperling_window(std::span<const double> acc, double fs_hz, SperlingDirect
   for (double v : acc) mean += v;
   mean /= static_cast<double>(n);
   std::vector<double> x(n);
-  double window_sum = 0;
+  double window_sum = 0;     // Σw (coherent gain N·mean(w))
+  double window_sum_sq = 0;  // Σw² (energy gain N·mean(w²))
   for (std::size_t k = 0; k < n; ++k) {
     // Periodic Hann (DFT-even): a bin-centred sine leaks exactly A/2 into each neighbour.
     const double w = settings.window == WindowFunction::kHann
@@ -43,14 +44,20 @@ double sperling_window(std::span<const double> acc, double fs_hz, SperlingDirect
                                                static_cast<double>(n)))
                          : 1.0;
     window_sum += w;
+    window_sum_sq += w * w;
     x[k] = w * (acc[k] - mean);
   }
   Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spectrum;
   fft.fwd(spectrum, x);
-  const double scale = settings.amplitude_correction == AmplitudeCorrection::kCoherent
-                           ? window_sum
-                           : static_cast<double>(n);
+  // Divisor of 2|X|: N (none), Σw = N mean(w) (coherent), or
+  // sqrt(N Σw²) = N sqrt(mean(w²)) (energy).
+  double scale = static_cast<double>(n);
+  if (settings.amplitude_correction == AmplitudeCorrection::kCoherent) {
+    scale = window_sum;
+  } else if (settings.amplitude_correction == AmplitudeCorrection::kEnergy) {
+    scale = std::sqrt(static_cast<double>(n) * window_sum_sq);
+  }
   const double df = fs_hz / static_cast<double>(n);
   double sum = 0;  // sum of A^3 F(f) / f
   for (std::size_t k = 1; 2 * k < n; ++k) {

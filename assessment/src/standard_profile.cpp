@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <utility>
 
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/number_format.hpp"
 #include "railval/acquisition/toml_type_name.hpp"
 
 namespace railval::assessment {
@@ -36,6 +39,8 @@ lift_threshold_kN = 2.0    # railval setting, not from the standard
 enabled = true
 limit = 1.2                # first (danger) limit
 limit2 = 1.0               # second (allowable) limit
+impulse_max_s = 0.05       # exceedances shorter than this are judged against c/t (verify)
+impulse_c = 0.04           # c of c/t, JNR form (verify)
 
 [wheel_load_reduction_rate]
 enabled = true
@@ -87,6 +92,8 @@ lift_threshold_kN = 2.0
 enabled = true
 limit = 0.8                # (verify)
 limit2 = "none"
+impulse_max_s = "none"     # no short-impulse rule
+impulse_c = "none"
 
 [wheel_load_reduction_rate]
 enabled = true
@@ -138,6 +145,8 @@ lift_threshold_kN = 2.0
 enabled = true
 limit = 0.8                # (Y/Q)2m, R >= 250 m
 limit2 = "none"
+impulse_max_s = "none"     # no short-impulse rule
+impulse_c = "none"
 
 [wheel_load_reduction_rate]
 enabled = true
@@ -230,10 +239,14 @@ class KeyReader {
       out = *node.value<std::string>();
     });
   }
-  // A limit: a positive number, or the string "none".
-  void limit(std::string_view key, std::optional<double>& out) {
+  // A limit: a positive number, or the string "none" (or 0 when zero_is_none).
+  void limit(std::string_view key, std::optional<double>& out, bool zero_is_none = false) {
     on(key, [&](const toml::node& node, const std::string& full) {
       if (node.is_string() && *node.value<std::string>() == "none") {
+        out.reset();
+        return;
+      }
+      if (zero_is_none && node.is_number() && node.value<double>() == 0.0) {
         out.reset();
         return;
       }
@@ -339,6 +352,8 @@ void read_profile(KeyReader& r, StandardProfile& p) {
     t.boolean("enabled", p.derailment.enabled);
     t.limit("limit", p.derailment.limits.limit);
     t.limit("limit2", p.derailment.limits.limit2);
+    t.limit("impulse_max_s", p.derailment.impulse_max_s, true);
+    t.limit("impulse_c", p.derailment.impulse_c, true);
   });
   r.table("wheel_load_reduction_rate", [&](KeyReader& t) {
     t.boolean("enabled", p.load_reduction.enabled);
@@ -364,7 +379,9 @@ void read_profile(KeyReader& r, StandardProfile& p) {
     t.choice("window", s.window,
              {{"rectangular", WindowFunction::kRectangular}, {"hann", WindowFunction::kHann}});
     t.choice("amplitude_correction", s.amplitude_correction,
-             {{"none", AmplitudeCorrection::kNone}, {"coherent", AmplitudeCorrection::kCoherent}});
+             {{"none", AmplitudeCorrection::kNone},
+              {"coherent", AmplitudeCorrection::kCoherent},
+              {"energy", AmplitudeCorrection::kEnergy}});
     t.number("f_min_hz", s.f_min_hz, 0, 1e5, true);
     t.number("f_max_hz", s.f_max_hz, 0, 1e5, true);
     t.grades("grades_freight", s.grades_freight);
@@ -394,6 +411,142 @@ void insert_limit(toml::table& t, std::string_view key, const std::optional<doub
     t.insert(key, *v);
   } else {
     t.insert(key, "none");
+  }
+}
+
+// --- TOML text writer (to_toml_text) ---------------------------------------
+
+bool is_bare_key(std::string_view key) {
+  if (key.empty()) return false;
+  for (const char c : key) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// Basic string with the escapes TOML requires (", \ and control characters).
+std::string toml_string(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      default:
+        if (u < 0x20 || u == 0x7f) {
+          out += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += '"';
+  return out;
+}
+
+std::string toml_key(std::string_view key) {
+  return is_bare_key(key) ? std::string(key) : toml_string(key);
+}
+
+// Shortest round-trip digits; "1" becomes "1.0" so TOML still reads a float.
+std::string toml_float(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::string text = acquisition::format_double(v);
+  if (text.find_first_of(".eE") == std::string::npos) text += ".0";
+  return text;
+}
+
+std::string toml_value(const toml::node& node);
+
+std::string toml_inline_array(const toml::array& array) {
+  if (array.empty()) return "[]";
+  std::string out = "[";
+  bool first = true;
+  for (const toml::node& element : array) {
+    out.append(first ? " " : ", ");
+    first = false;
+    out.append(toml_value(element));
+  }
+  out.append(" ]");
+  return out;
+}
+
+std::string toml_inline_table(const toml::table& table) {
+  std::string out = "{";
+  bool first = true;
+  for (auto&& [key, node] : table) {
+    out.append(first ? " " : ", ");
+    first = false;
+    out.append(toml_key(key.str())).append(" = ").append(toml_value(node));
+  }
+  out += table.empty() ? "}" : " }";
+  return out;
+}
+
+std::string toml_value(const toml::node& node) {
+  if (const auto* v = node.as_string()) return toml_string(v->get());
+  if (const auto* v = node.as_integer()) return fmt::format("{}", v->get());
+  if (const auto* v = node.as_floating_point()) return toml_float(v->get());
+  if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
+  if (const auto* v = node.as_array()) return toml_inline_array(*v);
+  if (const auto* v = node.as_table()) return toml_inline_table(*v);
+  throw std::invalid_argument("to_toml_text: date/time values are not supported");
+}
+
+bool is_array_of_tables(const toml::node& node) {
+  const toml::array* array = node.as_array();
+  return array != nullptr && !array->empty() && array->is_array_of_tables();
+}
+
+void write_toml_table(std::string& out, const toml::table& table, const std::string& path) {
+  // Key/value pairs first, then sub-tables, then arrays of tables, so every
+  // key belongs to the header above it.
+  for (auto&& [key, node] : table) {
+    if (node.is_table() || is_array_of_tables(node)) continue;
+    out.append(toml_key(key.str())).append(" = ").append(toml_value(node)).append("\n");
+  }
+  auto sub_path_of = [&](std::string_view key) {
+    std::string sub_path = path;
+    if (!sub_path.empty()) sub_path.append(".");
+    sub_path.append(toml_key(key));
+    return sub_path;
+  };
+  for (auto&& [key, node] : table) {
+    const std::string sub_path = sub_path_of(key.str());
+    if (const toml::table* sub = node.as_table()) {
+      out.append("\n[").append(sub_path).append("]\n");
+      write_toml_table(out, *sub, sub_path);
+    }
+  }
+  for (auto&& [key, node] : table) {
+    if (!is_array_of_tables(node)) continue;
+    const std::string sub_path = sub_path_of(key.str());
+    for (const toml::node& element : *node.as_array()) {
+      out.append("\n[[").append(sub_path).append("]]\n");
+      write_toml_table(out, *element.as_table(), sub_path);
+    }
   }
 }
 
@@ -427,6 +580,14 @@ std::string StandardProfile::validate() const {
   if (forces.percentile_low >= forces.percentile_high) {
     return fmt::format("forces.percentile_low {} must be below forces.percentile_high {}",
                        forces.percentile_low, forces.percentile_high);
+  }
+  if (derailment.impulse_max_s.has_value() != derailment.impulse_c.has_value()) {
+    return "derailment_coefficient.impulse_max_s and impulse_c must both be set or both \"none\"";
+  }
+  if (derailment.impulse_max_s &&
+      (forces.statistic != Statistic::kPeak || forces.sliding_window_m > 0)) {
+    return "derailment_coefficient.impulse_max_s needs forces.statistic = \"peak\" and "
+           "forces.sliding_window_m = 0 (set impulse_max_s and impulse_c to \"none\")";
   }
   if (sperling.f_min_hz >= sperling.f_max_hz) {
     return fmt::format("sperling.f_min_hz {} must be below sperling.f_max_hz {}", sperling.f_min_hz,
@@ -504,6 +665,11 @@ toml::table profile_to_toml(const StandardProfile& p) {
   auto filter_kind = [](FilterKind k) {
     return k == FilterKind::kNone ? "none" : k == FilterKind::kLowPass ? "lowpass" : "bandpass";
   };
+  auto correction = [](AmplitudeCorrection c) {
+    return c == AmplitudeCorrection::kCoherent ? "coherent"
+           : c == AmplitudeCorrection::kEnergy ? "energy"
+                                               : "none";
+  };
   toml::table forces{
       {"lowpass_hz", p.forces.lowpass_hz},
       {"filter_order", p.forces.filter_order},
@@ -517,6 +683,8 @@ toml::table profile_to_toml(const StandardProfile& p) {
   toml::table derailment{{"enabled", p.derailment.enabled}};
   insert_limit(derailment, "limit", p.derailment.limits.limit);
   insert_limit(derailment, "limit2", p.derailment.limits.limit2);
+  insert_limit(derailment, "impulse_max_s", p.derailment.impulse_max_s);
+  insert_limit(derailment, "impulse_c", p.derailment.impulse_c);
   toml::table reduction{{"enabled", p.load_reduction.enabled}};
   insert_limit(reduction, "limit", p.load_reduction.limits.limit);
   insert_limit(reduction, "limit2", p.load_reduction.limits.limit2);
@@ -536,8 +704,7 @@ toml::table profile_to_toml(const StandardProfile& p) {
       {"window_s", s.window_s},
       {"overlap", s.overlap},
       {"window", s.window == WindowFunction::kHann ? "hann" : "rectangular"},
-      {"amplitude_correction",
-       s.amplitude_correction == AmplitudeCorrection::kCoherent ? "coherent" : "none"},
+      {"amplitude_correction", correction(s.amplitude_correction)},
       {"f_min_hz", s.f_min_hz},
       {"f_max_hz", s.f_max_hz},
       {"grades_freight", limit_array(s.grades_freight)},
@@ -556,6 +723,12 @@ toml::table profile_to_toml(const StandardProfile& p) {
       {"axle_lateral_force", std::move(lateral)},
       {"sperling", std::move(sperling)},
   };
+}
+
+std::string to_toml_text(const toml::table& table) {
+  std::string out;
+  write_toml_table(out, table, "");
+  return out;
 }
 
 }  // namespace railval::assessment

@@ -368,6 +368,120 @@ TEST(AssessFile, StreamingEqualsInMemoryAssessment) {
   }
 }
 
+// Short Q/P impulses under gb5599-1985 (impulse_max_s 0.05 s, c 0.04): a
+// 30 s record at 500 Hz, P = 50 kN, unfiltered (lowpass_hz = 0) so each
+// impulse is exactly n samples long, t = n / 500 s. W1.L: 10 samples (0.02 s)
+// of Q/P 1.5 <= c/t = 2.0; W1.R: 10 samples of 2.5 > 2.0; W2.L: 50 samples
+// (0.1 s >= 0.05 s) of 1.3; W2.R: 0.2 everywhere. The impulses start at
+// samples 11045 and 12070, i.e. after the first 10 000 rows (which the engine
+// buffers before it knows the sample rate) and across the 257-row block
+// boundaries at 11051 and 12079.
+Record impulse_record() {
+  Record r = make_record(kFs, 30.0, true, kSpeed, kD0);
+  auto level = [](double t, std::size_t first, std::size_t n, double qp) {
+    const auto i = static_cast<std::size_t>(std::llround(t * kFs));
+    return 50 * (i >= first && i < first + n ? qp : 0.2);
+  };
+  add_signal(r, "W1.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.R.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.L.Q_kN", "kN", [&](double t) { return level(t, 11045, 10, 1.5); });
+  add_signal(r, "W1.R.Q_kN", "kN", [&](double t) { return level(t, 11045, 10, 2.5); });
+  add_signal(r, "W2.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W2.R.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W2.L.Q_kN", "kN", [&](double t) { return level(t, 12070, 50, 1.3); });
+  add_signal(r, "W2.R.Q_kN", "kN", [](double) { return 10; });
+  return r;
+}
+
+AssessmentResult assess_impulses(std::size_t block_rows) {
+  const auto dir = testing::scratch_dir("impulse");
+  testing::write_file(dir / "p.toml", "[forces]\nlowpass_hz = 0\n");  // exact impulse shapes
+  AssessOptions o = options();
+  o.profile_file = dir / "p.toml";
+  o.block_rows = block_rows;
+  return assess_record(impulse_record(), o, {}, "mem");
+}
+
+// Tests the verdicts of the short-impulse rule and the derailment_impulse
+// row. The governing value stays the largest Q/P; only the verdict changes.
+// Values are exact ratios of exactly representable loads (50 * 1.5 / 50):
+// tolerance 1e-12; durations are sample counts / 500 Hz: 1e-12.
+TEST(AssessRecord, ShortQpImpulsesAreJudgedAgainstCOverT) {
+  const AssessmentResult r = assess_impulses(257);
+  const IndexRow& pass = row(r, "W1.L", "derailment_coefficient");
+  EXPECT_NEAR(pass.value, 1.5, 1e-12);
+  EXPECT_NEAR(*pass.time_s, 11045 / kFs, 1e-9);  // first sample of the impulse
+  EXPECT_EQ(pass.verdict, "pass");               // 0.02 s < 0.05 s and 1.5 <= 0.04 / 0.02 = 2.0
+  const IndexRow& pass_t = row(r, "W1.L", "derailment_impulse");
+  EXPECT_NEAR(pass_t.value, 0.02, 1e-12);
+  EXPECT_EQ(pass_t.unit, "s");
+  EXPECT_NEAR(*pass_t.limit, 0.05, 1e-15);
+  EXPECT_NEAR(*pass_t.limit2, 2.0, 1e-12);  // c / t
+  EXPECT_EQ(pass_t.verdict, "n/a");
+  EXPECT_EQ(pass_t.time_s, pass.time_s);
+
+  const IndexRow& spike = row(r, "W1.R", "derailment_coefficient");
+  EXPECT_NEAR(spike.value, 2.5, 1e-12);
+  EXPECT_EQ(spike.verdict, "fail");  // 2.5 > c/t = 2.0
+  EXPECT_NEAR(row(r, "W1.R", "derailment_impulse").value, 0.02, 1e-12);
+
+  const IndexRow& plateau = row(r, "W2.L", "derailment_coefficient");
+  EXPECT_NEAR(plateau.value, 1.3, 1e-12);
+  EXPECT_EQ(plateau.verdict, "fail");  // 0.1 s is not shorter than 0.05 s
+  EXPECT_NEAR(row(r, "W2.L", "derailment_impulse").value, 0.1, 1e-12);
+
+  // No exceedance: no derailment_impulse row.
+  EXPECT_EQ(row(r, "W2.R", "derailment_coefficient").verdict, "pass");
+  EXPECT_THROW(row(r, "W2.R", "derailment_impulse"), std::runtime_error);
+
+  // Without the rule (impulse_max_s = "none") the short impulse fails as before.
+  const auto dir = testing::scratch_dir("impulse_off");
+  testing::write_file(dir / "p.toml",
+                      "[forces]\nlowpass_hz = 0\n[derailment_coefficient]\n"
+                      "impulse_max_s = \"none\"\nimpulse_c = 0\n");
+  AssessOptions o = options();
+  o.profile_file = dir / "p.toml";
+  const AssessmentResult off = assess_record(impulse_record(), o, {}, "mem");
+  EXPECT_EQ(row(off, "W1.L", "derailment_coefficient").verdict, "fail");
+  EXPECT_THROW(row(off, "W1.L", "derailment_impulse"), std::runtime_error);
+}
+
+// Tests that a passing short impulse does not excuse a longer exceedance of
+// the same wheel: W1.L has 0.02 s of Q/P 1.5 (passes as an impulse) and later
+// 0.1 s of 1.25 (fails). The governing value is the impulse's 1.5 and the
+// derailment_impulse row reports its 0.02 s, but the verdict is fail.
+// Tolerances as above (exact ratios, sample counts).
+TEST(AssessRecord, ShortImpulseDoesNotExcuseALongerExceedance) {
+  Record r = make_record(kFs, 30.0, true, kSpeed, kD0);
+  add_signal(r, "W1.L.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.R.P_kN", "kN", [](double) { return 50; });
+  add_signal(r, "W1.L.Q_kN", "kN", [](double t) {
+    const auto i = static_cast<std::size_t>(std::llround(t * kFs));
+    if (i >= 11045 && i < 11055) return 50 * 1.5;
+    if (i >= 13000 && i < 13050) return 50 * 1.25;
+    return 10.0;
+  });
+  add_signal(r, "W1.R.Q_kN", "kN", [](double) { return 10; });
+  const auto dir = testing::scratch_dir("impulse_mixed");
+  testing::write_file(dir / "p.toml", "[forces]\nlowpass_hz = 0\n");
+  AssessOptions o = options();
+  o.profile_file = dir / "p.toml";
+  o.block_rows = 257;
+  const AssessmentResult res = assess_record(r, o, {}, "mem");
+  const IndexRow& qp = row(res, "W1.L", "derailment_coefficient");
+  EXPECT_NEAR(qp.value, 1.5, 1e-12);
+  EXPECT_NEAR(*qp.time_s, 11045 / kFs, 1e-9);
+  EXPECT_EQ(qp.verdict, "fail");
+  EXPECT_NEAR(row(res, "W1.L", "derailment_impulse").value, 0.02, 1e-12);
+}
+
+// Tests that exceedances spanning block boundaries are tracked across blocks:
+// every field of every row is identical (exact) for 257-row and 100000-row
+// blocks (the whole record in one block).
+TEST(AssessRecord, ShortQpImpulsesDoNotDependOnBlockSize) {
+  expect_same_rows(assess_impulses(257), assess_impulses(100000), 0);
+}
+
 // Tests that the block size changes nothing but rounding: blocks of 257,
 // 1000 and 8192 rows (whole record at once: 20 001 rows > 8192) give the
 // same rows; values within 1e-12 relative (the filters' backward passes

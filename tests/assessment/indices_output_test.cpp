@@ -83,6 +83,31 @@ TEST(WriteIndices, SettingsEchoBesideTheTableRoundTrips) {
   EXPECT_EQ(a.str(), b.str());
 }
 
+// Tests that the settings echo prints floats in their shortest round-trip
+// form (0.85, not toml++'s 17-digit 0.84999999999999998) and still reads
+// back through --profile-file to the very same doubles (exact comparison:
+// shortest round-trip text is bit-exact by construction).
+TEST(WriteIndices, SettingsEchoPrintsShortestFloats) {
+  const auto dir = testing::scratch_dir("indices_settings_short");
+  const AssessmentResult r = small_result();
+  write_indices(r, dir / "INDICES.csv");
+  const std::string text = read_text(dir / "INDICES.settings.toml");
+  EXPECT_NE(text.find("\nalpha_freight = 0.85\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nstatic_axle_load_kN = 63.2\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\npercentile_high = 99.85\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nlowpass_hz = 50.0\n"), std::string::npos) << text;  // still a float
+  EXPECT_EQ(text.find("99999999"), std::string::npos) << text;
+  EXPECT_EQ(text.find("00000001"), std::string::npos) << text;
+
+  toml::table t = toml::parse(text);
+  t.erase("run");
+  StandardProfile p = builtin_profile("en14363");
+  apply_profile_overrides(p, t, "echo");
+  EXPECT_EQ(p.axle_lateral.alpha_freight, 0.85);
+  EXPECT_EQ(p.axle_lateral.axle_load_factor, r.profile.axle_lateral.axle_load_factor);
+  EXPECT_EQ(p.forces.percentile_high, 99.85);
+}
+
 // Tests that a failure leaves no output: the CSV target is a directory, so
 // its final rename fails after the settings file was placed; both are gone.
 TEST(WriteIndices, FailureLeavesNeitherFile) {

@@ -91,6 +91,59 @@ TEST(Sperling, PureSineOnBinCentreHannReadsTheThreeLineSum) {
   }
 }
 
+// Tests the Hann window with energy correction (A = 2|X| / (N sqrt(mean(w^2))))
+// on a bin centre. The periodic Hann has coherent gain mean(w) = 1/2 and
+// energy gain sqrt(mean(w^2)) = sqrt(3/8); both are computed here from the
+// window itself. Against the coherent reading every amplitude is scaled by
+// g = mean(w)/sqrt(mean(w^2)) = 0.8165, so the three lines read g A and
+// g A/2 = 0.4082 A, and W^10 = 3.57^10 [(gA)^3 F(f)/f + (gA/2)^3 (F/f at
+// f -+ df)]. For linear F/f this is (0.8165^3 + 2 0.4082^3)^0.1 = 0.9622 of
+// the closed form (DOMAIN.md §3: "about 4 % low"). Tolerance 1e-9 relative:
+// the sum is exact, only rounding differs; the band [0.955, 0.970] holds for
+// every branch of F(f) (non-linear F/f moves the neighbour terms by < 0.1 %).
+TEST(Sperling, PureSineOnBinCentreHannEnergyCorrectionReadsFourPercentLow) {
+  const auto n = static_cast<std::size_t>(std::llround(kWindow * kFs));
+  double sum_w = 0;
+  double sum_w2 = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double w =
+        0.5 *
+        (1 - std::cos(2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n)));
+    sum_w += w;
+    sum_w2 += w * w;
+  }
+  const double coherent_gain = sum_w / static_cast<double>(n);
+  const double energy_gain = std::sqrt(sum_w2 / static_cast<double>(n));
+  const double g = coherent_gain / energy_gain;
+  EXPECT_NEAR(g, 0.5 / std::sqrt(3.0 / 8.0), 1e-12);  // 0.8165, periodic Hann gains 1/2, 3/8
+
+  SperlingSettings energy = settings(WindowFunction::kHann);
+  energy.amplitude_correction = AmplitudeCorrection::kEnergy;
+  for (const Case& c : kCases) {
+    const double a = 0.5;
+    const double w = sperling_window(sine(a, c.f_hz, kWindow), kFs, c.direction, energy);
+    auto term = [&](double amp, double f) {
+      return amp * amp * amp * sperling_weighting(f, c.direction) / f;
+    };
+    const double expected =
+        kSperlingCoefficientSI * std::pow(term(g * a, c.f_hz) + term(g * a / 2, c.f_hz - kDf) +
+                                              term(g * a / 2, c.f_hz + kDf),
+                                          0.1);
+    EXPECT_NEAR(w / expected, 1.0, 1e-9) << c.f_hz << " Hz";
+    const double ratio = w / sperling_of_sine(a, c.f_hz, c.direction);
+    EXPECT_GT(ratio, 0.955) << c.f_hz << " Hz";
+    EXPECT_LT(ratio, 0.970) << c.f_hz << " Hz";
+  }
+  // Linear F/f (vertical, 2 Hz: F/f = 0.325 f): the three-line figure
+  // (g^3 + 2 (g/2)^3)^0.1 exactly; 1e-9 relative as above.
+  const double w2 =
+      sperling_window(sine(0.5, 2.0, kWindow), kFs, SperlingDirection::kVertical, energy);
+  const double linear_factor = std::pow(g * g * g + 2 * std::pow(g / 2, 3), 0.1);
+  EXPECT_NEAR(linear_factor, 0.9622, 5e-5);  // the docs' figure, to its 4 digits
+  EXPECT_NEAR(w2 / sperling_of_sine(0.5, 2.0, SperlingDirection::kVertical) / linear_factor, 1.0,
+              1e-9);
+}
+
 // Hann kernel for a unit sine delta bins from a line, coherent-gain
 // normalised: K(x) = sinc(x) / (1 - x^2), K(0) = 1, K(+-1) = 1/2.
 double hann_kernel(double x) {

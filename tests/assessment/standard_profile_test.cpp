@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -160,6 +163,107 @@ TEST(StandardProfile, EchoRoundTripsThroughOverrides) {
   StandardProfile p = builtin_profile("gb5599-1985");
   apply_profile_overrides(p, profile_to_toml(en), "echo");
   EXPECT_EQ(as_text(p), as_text(en));
+}
+
+// Tests the TOML writer of the settings echo: every value kind, awkward
+// floats (integral, subnormal, huge, -0, inf, nan), keys that need quoting,
+// escaped strings, nested tables and arrays of tables parse back with
+// toml++ to the same values; floats compare bit-exactly (no tolerance: the
+// shortest round-trip form reads back to the same double by construction).
+TEST(TomlText, WritesShortestFloatsThatParseBackExactly) {
+  const double third = 1.0 / 3.0;
+  toml::table inner{{"x", 1.0}, {"deep", toml::table{{"y", 5e-324}}}};
+  toml::array rows;
+  rows.push_back(toml::table{{"a", 0.1}, {"b", "q\"uote\\\n\x01"}});
+  rows.push_back(toml::table{{"a", -0.0}});
+  toml::table root{
+      {"f", 0.85},
+      {"third", third},
+      {"big", 1e22},
+      {"tiny", 1e-5},
+      {"neg", -2.5},
+      {"pinf", std::numeric_limits<double>::infinity()},
+      {"i", 42},
+      {"b", true},
+      {"nan", std::numeric_limits<double>::quiet_NaN()},
+      {"empty", toml::array{}},
+      {"list", toml::array{0.85, 2, "s"}},
+      {"key with space", 3.0},
+      {"inner", inner},
+      {"rows", rows},
+  };
+  const std::string text = to_toml_text(root);
+  EXPECT_NE(text.find("f = 0.85\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("third = 0.3333333333333333\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n[inner.deep]\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n[[rows]]\n"), std::string::npos) << text;
+  const toml::table back = toml::parse(text);
+  EXPECT_EQ(back["f"].value<double>(), 0.85);
+  EXPECT_EQ(back["third"].value<double>(), third);
+  EXPECT_EQ(back["big"].value<double>(), 1e22);
+  EXPECT_EQ(back["tiny"].value<double>(), 1e-5);
+  EXPECT_EQ(back["neg"].value<double>(), -2.5);
+  EXPECT_TRUE(back["pinf"].is_floating_point());
+  EXPECT_EQ(back["pinf"].value<double>(), std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(*back["nan"].value<double>()));
+  EXPECT_TRUE(back["i"].is_integer());
+  EXPECT_EQ(back["i"].value<std::int64_t>(), 42);
+  EXPECT_EQ(back["b"].value<bool>(), true);
+  EXPECT_TRUE(back["empty"].as_array()->empty());
+  EXPECT_EQ(back["list"][0].value<double>(), 0.85);
+  EXPECT_TRUE(back["list"][1].is_integer());
+  EXPECT_EQ(back["list"][2].value<std::string>(), "s");
+  EXPECT_EQ(back["key with space"].value<double>(), 3.0);
+  EXPECT_TRUE(back["inner"]["x"].is_floating_point());
+  EXPECT_EQ(back["inner"]["x"].value<double>(), 1.0);
+  EXPECT_EQ(back["inner"]["deep"]["y"].value<double>(), 5e-324);
+  EXPECT_EQ(back["rows"][0]["a"].value<double>(), 0.1);
+  EXPECT_EQ(back["rows"][0]["b"].value<std::string>(), "q\"uote\\\n\x01");
+  EXPECT_TRUE(std::signbit(*back["rows"][1]["a"].value<double>()));
+}
+
+// Tests the short-impulse settings: gb5599-1985 carries impulse_max_s 0.05 s
+// and c 0.04 (DOMAIN.md §3, verify), the others have none; 0 reads as none;
+// one without the other, or with a sliding mean / percentile statistic, is
+// refused; the echo writes them back.
+TEST(StandardProfile, DerailmentImpulseRuleOnlyInGb5599_1985) {
+  const StandardProfile gb85 = builtin_profile("gb5599-1985");
+  EXPECT_DOUBLE_EQ(*gb85.derailment.impulse_max_s, 0.05);
+  EXPECT_DOUBLE_EQ(*gb85.derailment.impulse_c, 0.04);
+  EXPECT_TRUE(gb85.derailment.impulse_rule());
+  for (const char* name : {"gb5599-2019", "en14363"}) {
+    const StandardProfile p = builtin_profile(name);
+    EXPECT_FALSE(p.derailment.impulse_max_s.has_value()) << name;
+    EXPECT_FALSE(p.derailment.impulse_c.has_value()) << name;
+    EXPECT_FALSE(p.derailment.impulse_rule()) << name;
+  }
+  StandardProfile p = gb85;
+  apply_profile_text(p, "[derailment_coefficient]\nimpulse_max_s = 0\nimpulse_c = 0\n", "t");
+  EXPECT_FALSE(p.derailment.impulse_rule());
+  EXPECT_EQ(profile_to_toml(p)["derailment_coefficient"]["impulse_c"].value<std::string>(), "none");
+  EXPECT_EQ(profile_to_toml(gb85)["derailment_coefficient"]["impulse_c"].value<double>(), 0.04);
+  StandardProfile q = gb85;
+  EXPECT_NE(message_of([&] {
+              apply_profile_text(q, "[derailment_coefficient]\nimpulse_c = \"none\"\n", "t");
+            }).find("impulse_c must both be set"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] {
+              apply_profile_text(q, "[forces]\nsliding_window_m = 2.0\n", "t");
+            }).find("impulse_max_s needs forces.statistic"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] {
+              apply_profile_text(q, "[derailment_coefficient]\nimpulse_c = -1\n", "t");
+            }).find("derailment_coefficient.impulse_c"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(*q.derailment.impulse_c, 0.04);  // refusals leave the profile unchanged
+}
+
+// Tests that "energy" amplitude correction is read and echoed by name.
+TEST(StandardProfile, EnergyAmplitudeCorrectionReadsAndEchoes) {
+  StandardProfile p = builtin_profile("gb5599-1985");
+  apply_profile_text(p, "[sperling]\namplitude_correction = \"energy\"\n", "t");
+  EXPECT_EQ(p.sperling.amplitude_correction, AmplitudeCorrection::kEnergy);
+  EXPECT_EQ(profile_to_toml(p)["sperling"]["amplitude_correction"].value<std::string>(), "energy");
 }
 
 TEST(StandardProfile, OverrideFromFile) {

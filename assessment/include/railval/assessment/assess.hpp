@@ -47,7 +47,8 @@ struct AssessOptions {
 struct IndexRow {
   std::string item;   // "W1.L" (wheel), "W1" (wheelset), "CB1" (carbody location)
   std::string index;  // derailment_coefficient, wheel_load_reduction_rate,
-                      // axle_lateral_force, sperling_lateral, sperling_vertical, wheel_lift
+                      // axle_lateral_force, sperling_lateral, sperling_vertical, wheel_lift,
+                      // derailment_impulse (short-impulse rule, docs/formats.md)
   double value = std::numeric_limits<double>::quiet_NaN();  // governing value; NaN when the
                                                             // section has no data
   std::string unit;                                         // "-", "kN" or "s"

@@ -28,6 +28,8 @@ enum class WindowFunction { kRectangular, kHann };
 enum class AmplitudeCorrection {
   kNone,      // A = 2|X|/N
   kCoherent,  // A = 2|X|/Σw: a sine on a bin centre reads its true amplitude
+  kEnergy,    // A = 2|X|/sqrt(N Σw²), i.e. 2|X|/N scaled by 1/sqrt(mean(w²)):
+              // the window's power (RMS) is preserved
 };
 enum class FilterKind { kNone, kLowPass, kBandPass };
 // Reference load of the wheel load reduction rate ΔP/P_ref.
@@ -56,6 +58,13 @@ struct LimitPair {
 struct DerailmentSettings {
   bool enabled = true;
   LimitPair limits;
+  // Short impulses (GB/T 5599-1985): an exceedance of limits.limit lasting
+  // t < impulse_max_s [s] (contiguous samples above the limit, t = samples x
+  // sample interval) passes when its peak <= impulse_c / t. Both set or both
+  // none; needs the peak statistic without a sliding mean.
+  std::optional<double> impulse_max_s;
+  std::optional<double> impulse_c;
+  bool impulse_rule() const { return impulse_max_s && impulse_c && limits.limit; }
 };
 
 struct LoadReductionSettings {
@@ -132,5 +141,13 @@ void apply_profile_text(StandardProfile& profile, std::string_view text, std::st
 // Every setting of the profile as a TOML table (the keys apply_profile_overrides
 // accepts), for the settings echo.
 toml::table profile_to_toml(const StandardProfile& profile);
+
+// TOML text of a table (strings, integers, floats, booleans, arrays, tables,
+// arrays of tables), like toml++'s formatter but with every float in its
+// shortest round-trip form (acquisition::format_double: 0.85, not
+// 0.84999999999999998), always with a '.' or exponent so it stays a float.
+// toml::parse of the text gives back the same values, bit for bit.
+// Throws std::invalid_argument for date/time values (not used in profiles).
+std::string to_toml_text(const toml::table& table);
 
 }  // namespace railval::assessment
