@@ -10,7 +10,7 @@ function(railval_add_test name)
     PROPERTIES ENVIRONMENT "RAILVAL_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-foreach(suite acquisition calibration assessment datasets apps)
+foreach(suite acquisition calibration assessment datasets simulation apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

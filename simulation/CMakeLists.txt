@@ -1,0 +1,12 @@
+# The embedded train-dynamics simulator. Each part (contact/, later track/,
+# vehicle/, train/) keeps its headers under <part>/include/railval/simulation/<part>/
+# and its sources under <part>/src/; all build into railval::simulation.
+railval_add_module(simulation
+  SOURCES
+    contact/src/elliptic_integrals.cpp
+    contact/src/hertz.cpp
+    contact/src/kalker_coefficients.cpp
+    contact/src/profile.cpp
+    contact/src/profile_io.cpp
+  DEPS railval::acquisition Eigen3::Eigen fmt::fmt)
+target_include_directories(railval_simulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/contact/include)
