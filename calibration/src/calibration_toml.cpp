@@ -16,7 +16,7 @@
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
-#include "railval/acquisition/toml_type_name.hpp"
+#include "railval/acquisition/toml_text.hpp"
 #include "railval/calibration/load_steps.hpp"
 
 namespace railval::calibration {
@@ -24,38 +24,10 @@ namespace {
 
 // ---------------------------------------------------------------- writing
 
-// Shortest text that reads back to the same double (std::to_chars), made a
-// TOML float: "50" -> "50.0". Non-finite values become TOML nan/inf (the
-// reader refuses them).
-std::string toml_double(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s;
-}
-
-std::string toml_string(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"') {
-      out += "\\\"";
-    } else if (c == '\\') {
-      out += "\\\\";
-    } else if (u < 0x20 || u == 0x7F) {
-      out += fmt::format("\\u{:04X}", u);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 // ---------------------------------------------------------------- reading
 
+using acquisition::toml_float;
+using acquisition::toml_string;
 using acquisition::toml_type_name;
 
 // Reads values of one TOML table, naming keys as "<prefix><key>" in errors.
@@ -349,30 +321,30 @@ std::string format_calibration_toml(const Calibration& cal) {
   s += "force = \"kN\"  # fit.P_full_scale_kN, fit.Q_full_scale_kN\n\n";
   s += "[fit_options]\n";
   s += fmt::format("min_steps = {}\n", cal.options.min_steps);
-  s += fmt::format("max_condition = {}\n", toml_double(cal.options.max_condition));
-  s += fmt::format("max_design_condition = {}\n", toml_double(cal.options.max_design_condition));
+  s += fmt::format("max_condition = {}\n", toml_float(cal.options.max_condition));
+  s += fmt::format("max_design_condition = {}\n", toml_float(cal.options.max_design_condition));
   for (const WheelCalibration& m : cal.matrices) {
     s += "\n[[matrix]]\n";
     s += fmt::format("wheel = {}\n", toml_string(m.id()));
     s += fmt::format("group = {}\n", toml_string(m.group));
-    if (m.angle_deg) s += fmt::format("angle_deg = {}\n", toml_double(*m.angle_deg));
-    s += fmt::format("Kp = {}\n", toml_double(m.Kp));
-    s += fmt::format("Epq = {}\n", toml_double(m.Epq));
-    s += fmt::format("Eqp = {}\n", toml_double(m.Eqp));
-    s += fmt::format("Kq = {}\n", toml_double(m.Kq));
-    s += fmt::format("eps_P0 = {}\n", toml_double(m.eps_P0));
-    s += fmt::format("eps_Q0 = {}\n", toml_double(m.eps_Q0));
+    if (m.angle_deg) s += fmt::format("angle_deg = {}\n", toml_float(*m.angle_deg));
+    s += fmt::format("Kp = {}\n", toml_float(m.Kp));
+    s += fmt::format("Epq = {}\n", toml_float(m.Epq));
+    s += fmt::format("Eqp = {}\n", toml_float(m.Eqp));
+    s += fmt::format("Kq = {}\n", toml_float(m.Kq));
+    s += fmt::format("eps_P0 = {}\n", toml_float(m.eps_P0));
+    s += fmt::format("eps_Q0 = {}\n", toml_float(m.eps_Q0));
     s += "[matrix.fit]\n";
     s += fmt::format("steps = {}\n", m.fit.steps);
-    s += fmt::format("P_full_scale_kN = {}\n", toml_double(m.fit.P_full_scale_kN));
-    s += fmt::format("Q_full_scale_kN = {}\n", toml_double(m.fit.Q_full_scale_kN));
-    s += fmt::format("rms_eps_P = {}\n", toml_double(m.fit.rms_eps_P));
-    s += fmt::format("rms_eps_Q = {}\n", toml_double(m.fit.rms_eps_Q));
-    s += fmt::format("max_error_P_pct_fs = {}\n", toml_double(m.fit.max_error_P_pct_fs));
-    s += fmt::format("max_error_Q_pct_fs = {}\n", toml_double(m.fit.max_error_Q_pct_fs));
-    s += fmt::format("condition = {}\n", toml_double(m.fit.condition));
-    s += fmt::format("crosstalk_PQ = {}\n", toml_double(m.fit.crosstalk_PQ));
-    s += fmt::format("crosstalk_QP = {}\n", toml_double(m.fit.crosstalk_QP));
+    s += fmt::format("P_full_scale_kN = {}\n", toml_float(m.fit.P_full_scale_kN));
+    s += fmt::format("Q_full_scale_kN = {}\n", toml_float(m.fit.Q_full_scale_kN));
+    s += fmt::format("rms_eps_P = {}\n", toml_float(m.fit.rms_eps_P));
+    s += fmt::format("rms_eps_Q = {}\n", toml_float(m.fit.rms_eps_Q));
+    s += fmt::format("max_error_P_pct_fs = {}\n", toml_float(m.fit.max_error_P_pct_fs));
+    s += fmt::format("max_error_Q_pct_fs = {}\n", toml_float(m.fit.max_error_Q_pct_fs));
+    s += fmt::format("condition = {}\n", toml_float(m.fit.condition));
+    s += fmt::format("crosstalk_PQ = {}\n", toml_float(m.fit.crosstalk_PQ));
+    s += fmt::format("crosstalk_QP = {}\n", toml_float(m.fit.crosstalk_QP));
   }
   return s;
 }

@@ -1,13 +1,23 @@
 #pragma once
-// What a TOML value is, in words for "expected X, got Y" messages; shared by
-// every reader of railval's TOML files (calibrations, standard profiles).
-
-#include <string_view>
+// TOML text pieces shared by every reader and writer of railval's TOML files
+// (calibrations, standard profiles, settings echoes).
 
 #include <toml++/toml.h>
 
+#include <string>
+#include <string_view>
+
 namespace railval::acquisition {
 
+// Shortest text that reads back to the same double, made a TOML float
+// ("50" -> "50.0"); non-finite values become nan / inf / -inf.
+std::string toml_float(double v);
+// Basic string with the escapes TOML requires (", \ and control characters).
+std::string toml_string(std::string_view text);
+// A key as written: bare when it may be, else quoted.
+std::string toml_key(std::string_view key);
+
+// What a TOML value is, in words for "expected X, got Y" messages.
 inline std::string_view toml_type_name(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::table:
