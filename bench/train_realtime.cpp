@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       c.run.step = step;
       c.substeps.clear();
     }
-    if (braked) c.run.operation = rt::Operation{rt::Operation::Mode::kEmergency, 0.0, 0.0, 0.0};
+    if (braked) c.run.operation = rt::Operation{rt::Operation::Mode::kEmergency, 0.0, 0.0, 0.0, {}};
     // The case's substeps name the locomotive, and its traction needs one:
     // a train without it coasts (with its resistance).
     if (formation.find("HXD3") == std::string::npos) {

@@ -9,7 +9,9 @@ set(RAILVAL_SIMULATION_TRAIN_SOURCES
   train/src/air_brake.cpp
   train/src/coupler_force.cpp
   train/src/formation.cpp
+  train/src/operation.cpp
   train/src/resistance.cpp
   train/src/traction_control.cpp
+  train/src/train_driver.cpp
   train/src/train_model.cpp
   train/src/train_run.cpp)

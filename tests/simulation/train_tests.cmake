@@ -3,6 +3,7 @@ railval_add_test(simulation_train_tests
   SOURCES
     train/air_brake_test.cpp
     train/coupler_force_test.cpp
+    train/train_energy_test.cpp
     train/formation_test.cpp
     train/train_operation_test.cpp
     train/train_run_test.cpp

@@ -80,7 +80,16 @@ PreparedCase prepare_case(const SimulationCase& spec, const CaseOptions& o,
       }
     }
   }
-  if (std::string e = r.validate_operation(p.model_); !e.empty()) refuse(c, "operation", e);
+  if (r.operation) {
+    std::size_t entry = 0;
+    if (std::string e = train::validate_operation(*r.operation, p.model_, &entry); !e.empty()) {
+      if (entry < c.operation_keys.size())
+        throw_input_error({c.file.string(), c.operation_keys[entry].line,
+                           c.operation_keys[entry].key},
+                          e);
+      refuse(c, "operation", e);
+    }
+  }
   if (std::string e = r.validate(p.model_); !e.empty()) refuse(c, "run", e);
 
   // The line and irregularities over the whole train's run.

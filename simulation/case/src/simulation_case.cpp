@@ -110,43 +110,88 @@ void read_speed(const TomlTableReader& t, SimulationCase& c) {
   if (const std::string e = c.speed.validate(); !e.empty()) t.fail("profile", nullptr, e);
 }
 
-// [operation]: how the train is driven (after [speed]: traction holds the
-// initial speed unless a set speed is given).
-void read_operation(const TomlTableReader& t, SimulationCase& c) {
-  t.only({"mode", "set_speed_kmh", "from_s", "reduction_kPa"});
-  train::Operation o;
-  const std::string mode = t.string("mode");
-  if (mode == "coast") {
-    o.mode = train::Operation::Mode::kCoast;
-  } else if (mode == "traction") {
-    o.mode = train::Operation::Mode::kTraction;
-    o.set_speed = t.optional_number("set_speed_kmh", "km/h", TomlBound::kPositive)
-                      .value_or(c.speed.points.front().second / kKmh) *
-                  kKmh;
-    o.from_time = t.optional_number("from_s", "s", TomlBound::kNonNegative).value_or(0.0);
-  } else if (mode == "service") {
-    o.mode = train::Operation::Mode::kService;
+// One of the driver's actions: `action_key` names it ("mode" for the
+// [operation] table, "action" for an event), `time_key` its time ("from_s",
+// "at_s"); a traction action holds `speed` (m/s) unless set_speed_kmh is
+// given.
+train::OperationEvent read_action(const TomlTableReader& t, const char* action_key,
+                                  const char* time_key, double speed) {
+  using train::DriverAction;
+  train::OperationEvent e;
+  const std::string action = t.string(action_key);
+  if (action == "coast") {
+    e.action = DriverAction::kCoast;
+  } else if (action == "traction") {
+    e.action = DriverAction::kTraction;
+    e.set_speed =
+        t.optional_number("set_speed_kmh", "km/h", TomlBound::kPositive).value_or(speed / kKmh) *
+        kKmh;
+  } else if (action == "service") {
+    e.action = DriverAction::kService;
     const double reduction = t.number("reduction_kPa", "kPa", TomlBound::kPositive);
     if (reduction > 1e-3 * train::kFullServiceReduction)
       t.fail("reduction_kPa", nullptr,
              fmt::format("expected a service reduction up to full service, {:g} kPa at 500 kPa "
-                         "(an emergency is mode = \"emergency\"), got {:g} kPa",
-                         1e-3 * train::kFullServiceReduction, reduction));
-    o.reduction = 1e3 * reduction;
-    o.from_time = t.optional_number("from_s", "s", TomlBound::kNonNegative).value_or(0.0);
-  } else if (mode == "emergency") {
-    o.mode = train::Operation::Mode::kEmergency;
-    o.from_time = t.optional_number("from_s", "s", TomlBound::kNonNegative).value_or(0.0);
+                         "(an emergency is {} = \"emergency\"), got {:g} kPa",
+                         1e-3 * train::kFullServiceReduction, action_key, reduction));
+    e.reduction = 1e3 * reduction;
+  } else if (action == "emergency") {
+    e.action = DriverAction::kEmergency;
+  } else if (action == "release" && std::string_view(action_key) == "action") {
+    e.action = DriverAction::kRelease;
+  } else if (action == "release") {
+    t.fail(action_key, nullptr,
+           "a release is an [[operation.event]] after an application, not the mode");
   } else {
-    t.fail("mode", nullptr,
-           fmt::format("expected coast, traction, service or emergency, got '{}'", mode));
+    t.fail(action_key, nullptr,
+           fmt::format("expected coast, traction, service{}, got '{}'",
+                       std::string_view(action_key) == "action" ? ", emergency or release"
+                                                                : " or emergency",
+                       action));
   }
-  if (o.mode != train::Operation::Mode::kTraction && t.has("set_speed_kmh"))
-    t.fail("set_speed_kmh", nullptr, "set_speed_kmh is for mode = \"traction\"");
-  if (o.mode == train::Operation::Mode::kCoast && t.has("from_s"))
-    t.fail("from_s", nullptr, "from_s is for traction or braking");
-  if (o.mode != train::Operation::Mode::kService && t.has("reduction_kPa"))
-    t.fail("reduction_kPa", nullptr, "reduction_kPa is for mode = \"service\"");
+  if (e.action != DriverAction::kTraction && t.has("set_speed_kmh"))
+    t.fail("set_speed_kmh", nullptr, fmt::format("set_speed_kmh is for {} = \"traction\"", action_key));
+  if (e.action != DriverAction::kService && t.has("reduction_kPa"))
+    t.fail("reduction_kPa", nullptr, fmt::format("reduction_kPa is for {} = \"service\"", action_key));
+  if (std::string_view(time_key) == "at_s") {
+    e.time = t.number(time_key, "s", TomlBound::kNonNegative);
+  } else {
+    if (e.action == DriverAction::kCoast && t.has(time_key))
+      t.fail(time_key, nullptr, "from_s is for traction or braking");
+    e.time = t.optional_number(time_key, "s", TomlBound::kNonNegative).value_or(0.0);
+  }
+  return e;
+}
+
+// The line of the key that sets a timeline entry's figure (its set speed or
+// reduction, else its action) for the checks against the train.
+SimulationCase::CaseKey action_key(const TomlTableReader& t, const char* action_key) {
+  for (const char* k : {"set_speed_kmh", "reduction_kPa"})
+    if (t.has(k)) return {t.key(k), t.line_of(k)};
+  return {t.key(action_key), t.line_of(action_key)};
+}
+
+// [operation]: how the train is driven (after [speed]: traction holds the
+// initial speed unless a set speed is given): its mode, then the timed
+// [[operation.event]]s, each later than the one before.
+void read_operation(const TomlTableReader& t, SimulationCase& c) {
+  t.only({"mode", "set_speed_kmh", "from_s", "reduction_kPa", "event"});
+  const double speed = c.speed.points.front().second;
+  const train::OperationEvent start = read_action(t, "mode", "from_s", speed);
+  train::Operation o{start.action, start.set_speed, start.time, start.reduction, {}};
+  c.operation_keys = {action_key(t, "mode")};
+  if (t.has("event"))
+    for (const TomlTableReader& e : t.table_array("event")) {
+      e.only({"at_s", "action", "set_speed_kmh", "reduction_kPa"});
+      o.events.push_back(read_action(e, "action", "at_s", speed));
+      const double before = o.events.size() == 1 ? o.from_time : o.events[o.events.size() - 2].time;
+      if (!(o.events.back().time > before))
+        e.fail("at_s", nullptr,
+               fmt::format("expected the events in time, each after the one before ({:g} s), got "
+                           "{:g} s",
+                           before, o.events.back().time));
+      c.operation_keys.push_back(action_key(e, "action"));
+    }
   c.run.operation = o;
 }
 

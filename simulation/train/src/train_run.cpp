@@ -8,9 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "railval/simulation/train/air_brake.hpp"
 #include "railval/simulation/train/resistance.hpp"
-#include "railval/simulation/train/traction_control.hpp"
+#include "railval/simulation/train/train_driver.hpp"
 #include "railval/simulation/vehicle/static_preload.hpp"
 #include "railval/simulation/vehicle/vehicle_channels.hpp"
 #include "step_pool.hpp"
@@ -111,42 +110,7 @@ std::string TrainRunOptions::validate_timing() const {
 std::string TrainRunOptions::validate_operation(const TrainModel& model) const {
   if (!operation) return {};
   if (prescribed_speed) return "an operation drives a free-running train, not a prescribed speed";
-  for (std::size_t i = 0; i < model.vehicles.size(); ++i)
-    if (!model.vehicles[i].type->resistance)
-      return fmt::format(
-          "vehicle {} ({}) has no [resistance] table: an operation needs every vehicle's", i,
-          model.vehicles[i].type->name);
-  if (operation->braking()) {
-    for (std::size_t i = 0; i < model.vehicles.size(); ++i)
-      if (!model.vehicles[i].type->air_brake)
-        return fmt::format("vehicle {} ({}) has no [air_brake] table: braking needs every vehicle's",
-                           i, model.vehicles[i].type->name);
-    if (operation->mode == Operation::Mode::kService &&
-        !(operation->reduction > 0.0 && operation->reduction <= kFullServiceReduction))
-      return fmt::format(
-          "expected a service reduction in (0, {:g}] kPa (full service at 500 kPa), got {:g} kPa",
-          1e-3 * kFullServiceReduction, 1e-3 * operation->reduction);
-    if (!(std::isfinite(operation->from_time) && operation->from_time >= 0.0))
-      return fmt::format("expected a braking start time >= 0 s, got {:g} s", operation->from_time);
-  }
-  if (operation->mode == Operation::Mode::kTraction) {
-    double top = 0.0;  // m/s, the slowest locomotive's design speed
-    std::string slowest;
-    for (const TrainVehicle& v : model.vehicles)
-      if (v.type->traction && (slowest.empty() || v.type->traction->max_speed < top)) {
-        top = v.type->traction->max_speed;
-        slowest = v.type->name;
-      }
-    if (slowest.empty())
-      return "traction needs a vehicle with a [traction] table (a locomotive); this train has none";
-    if (!(operation->set_speed >= 1.0 && operation->set_speed <= top))
-      return fmt::format("expected a set speed in [3.6, {:g}] km/h ({}'s maximum), got {:g} km/h",
-                         3.6 * top, slowest, 3.6 * operation->set_speed);
-    if (!(std::isfinite(operation->from_time) && operation->from_time >= 0.0))
-      return fmt::format("expected a traction start time >= 0 s, got {:g} s",
-                         operation->from_time);
-  }
-  return {};
+  return train::validate_operation(*operation, model);
 }
 
 std::string TrainRunOptions::validate(const TrainModel& model) const {
@@ -210,6 +174,11 @@ std::string TrainRunSummary::brief() const {
       "\n{} steps, {:.3f} s simulated in {:.2f} s wall ({:.2f}x real time, {} thread{}), {} rows",
       steps, simulated_seconds, wall_seconds, real_time_factor(), threads, threads == 1 ? "" : "s",
       rows);
+  if (most_substeps > 1)
+    out += fmt::format(
+        "\nsubsteps: up to {} per step (vehicle {}; set, or taken to keep within half the "
+        "wheelsets' creep time constant at low speed)",
+        most_substeps, most_substeps_vehicle);
   if (divergence) out += fmt::format("\n{}", divergence->message());
   if (stop)
     out += fmt::format(
@@ -318,6 +287,28 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
   }
   state.time = 0.0;
 
+  // Each vehicle's creep time constant per unit speed (s per m/s), at its
+  // start (Zhai runs: the substeps it needs as it slows).
+  const bool zhai = o.integrator == sv::Integrator::kZhai;
+  std::vector<double> creep_time(n, std::numeric_limits<double>::infinity());
+  std::vector<int> taken(n, 1);  // substeps of each vehicle's last step
+  for (std::size_t i = 0; i < n; ++i) {
+    taken[i] = o.substeps.empty() ? 1 : o.substeps[i];
+    if (zhai)
+      creep_time[i] = sv::creep_time_per_speed(*model.vehicles[i].type, track, state.inputs[i],
+                                               state.vehicles[i], workspaces.front());
+  }
+  summary.most_substeps = *std::max_element(taken.begin(), taken.end());
+  // Vehicle i's substeps for the next step: its own, or more while its step
+  // would pass half its creep time constant at its speed.
+  auto substeps_of = [&](std::size_t i) {
+    const int own = o.substeps.empty() ? 1 : o.substeps[i];
+    const double tau = creep_time[i] * state.vehicles[i].motion.speed;  // s
+    const double needed = std::ceil(o.step / (0.5 * tau) - 1e-9);
+    return needed > own ? static_cast<int>(std::min<double>(needed, TrainRunOptions::kMaximumSubsteps))
+                        : own;
+  };
+
   // The transfer variables from the states: coupling j's slots of inputs
   // j (rear) and j + 1 (front), which only it writes; a vehicle's external
   // force, which only its own thread writes.
@@ -328,74 +319,14 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
                                           state.inputs[j], state.inputs[j + 1]);
   };
   // The operation: every vehicle's resistance (N, running + curve, the
-  // force applied) and the locomotives' traction effort (N at the rims),
-  // each written only by its vehicle's thread or, for traction, by the
-  // calling thread before a step's phases.
+  // force applied), written only by its vehicle's thread; the driver's
+  // torques, set on the calling thread before a step's phases.
   const bool operated = o.operation.has_value();
-  std::vector<double> weight(n), resistance(n, 0.0), traction(n, 0.0);
-  std::vector<std::size_t> locomotives;
-  for (std::size_t i = 0; i < n; ++i) {
-    weight[i] = model.vehicles[i].type->total_mass() * sv::kGravity;
-    if (model.vehicles[i].type->traction) locomotives.push_back(i);
-  }
-  std::optional<SpeedController> controller;
-  double effort_total = 0.0;  // N, the locomotives' maximum efforts summed (their shares)
-  if (operated && o.operation->mode == Operation::Mode::kTraction) {
-    controller.emplace(model.total_mass(), o.operation->set_speed);
-    for (std::size_t i : locomotives) {
-      state.inputs[i].axle_torque.assign(model.vehicles[i].type->wheelsets.size(), 0.0);
-      effort_total += model.vehicles[i].type->traction->max_effort;
-    }
-  }
-  // Braking: the air brake, its torques on every wheelset.
-  std::optional<TrainAirBrake> brake;
-  bool brake_commanded = false;
-  double brake_start_distance = 0.0;  // m, vehicle 0 when the driver's valve moved
-  std::vector<double> brake_force(n, 0.0);  // N at the rims per vehicle
-  if (operated && o.operation->braking()) {
-    brake.emplace(model);
-    for (std::size_t i = 0; i < n; ++i)
-      state.inputs[i].axle_torque.assign(model.vehicles[i].type->wheelsets.size(), 0.0);
-  }
-  auto apply_brakes = [&] {
-    if (!brake) return;
-    if (!brake_commanded && state.time >= o.operation->from_time - 0.5 * o.step) {
-      brake->command(o.operation->mode == Operation::Mode::kEmergency ? BrakeCommand::kEmergency
-                                                                      : BrakeCommand::kService,
-                     o.operation->reduction);
-      brake_commanded = true;
-    }
-    brake->step(o.step);
-    for (std::size_t i = 0; i < n; ++i) {
-      const sv::VehicleType& type = *model.vehicles[i].type;
-      brake_force[i] = brake->braking_force(i, state.vehicles[i].motion.speed);
-      const double per_wheelset = brake_force[i] / static_cast<double>(type.wheelsets.size());
-      for (std::size_t w = 0; w < type.wheelsets.size(); ++w)
-        state.inputs[i].axle_torque[w] = -per_wheelset * type.wheelsets[w].nominal_radius;
-    }
-  };
-  // The traction demand for the next step from the states at its start,
-  // shared among the locomotives by their maximum efforts, as axle torques.
-  auto drive = [&] {
-    apply_brakes();
-    if (!controller || state.time < o.operation->from_time - 0.5 * o.step) return;
-    double up = 0.0, down = 0.0, rate = 0.0;
-    for (std::size_t i : locomotives) {
-      const sv::TractionUnit& u = *model.vehicles[i].type->traction;
-      up += traction_limit(u, state.vehicles[i].motion.speed);
-      down += electric_brake_limit(u, state.vehicles[i].motion.speed);
-      rate += u.rate;
-    }
-    const double f = controller->update(state.vehicles[locomotives.front()].motion.speed, o.step,
-                                        up, down, rate);
-    for (std::size_t i : locomotives) {
-      const sv::VehicleType& type = *model.vehicles[i].type;
-      traction[i] = f * type.traction->max_effort / effort_total;
-      const double per_wheelset = traction[i] / static_cast<double>(type.wheelsets.size());
-      for (std::size_t w = 0; w < type.wheelsets.size(); ++w)
-        state.inputs[i].axle_torque[w] = per_wheelset * type.wheelsets[w].nominal_radius;
-    }
-  };
+  std::vector<double> weight(n), resistance(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) weight[i] = model.vehicles[i].type->total_mass() * sv::kGravity;
+  std::optional<TrainDriver> driver;
+  if (operated) driver.emplace(model, *o.operation, o.step, state);
+  const bool braked = driver && driver->braking();
   // External forces by vehicle (set up once: no search in the loop).
   std::vector<std::vector<ExternalForce>> pushes(n);
   for (const ExternalForce& f : o.external_forces) pushes[f.vehicle].push_back(f);
@@ -445,11 +376,11 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
       const double grade = grade_resistance(track, state.vehicles[i].motion.distance, weight[i]);
       block.column_storage(layout.resistance_column[k])[rows] = 1e-3 * (resistance[i] + grade);
       if (layout.traction_column[k] != std::string::npos)
-        block.column_storage(layout.traction_column[k])[rows] = 1e-3 * traction[i];
+        block.column_storage(layout.traction_column[k])[rows] = 1e-3 * driver->traction(i);
       if (const std::size_t b = layout.brake_column[k]; b != std::string::npos) {
-        block.column_storage(b)[rows] = 1e-3 * brake->pipe_pressure(i);
-        block.column_storage(b + 1)[rows] = 1e-3 * brake->cylinder_pressure(i);
-        block.column_storage(b + 2)[rows] = 1e-3 * brake_force[i];
+        block.column_storage(b)[rows] = 1e-3 * driver->brake().pipe_pressure(i);
+        block.column_storage(b + 1)[rows] = 1e-3 * driver->brake().cylinder_pressure(i);
+        block.column_storage(b + 2)[rows] = 1e-3 * driver->brake_force(i);
       }
     }
   };
@@ -493,12 +424,15 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
   //   couple:   its couplings from those states;
   //   evaluate: its vehicles' accelerations, divergence check and, at
   //             output steps, channels (RK4, one vehicle: its whole step).
-  const bool zhai = o.integrator == sv::Integrator::kZhai;
   const std::size_t m = model.couplings.size();
   auto advance = [&](unsigned t) {
     const unsigned threads = summary.threads;
     for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) {
-      const int s = o.substeps.empty() ? 1 : o.substeps[i];
+      const int s = substeps_of(i);
+      if (s != taken[i]) {
+        state.vehicles[i].has_previous = false;  // Zhai's history was of another step
+        taken[i] = s;
+      }
       const double h = o.step / s;
       for (int k = 1; k < s && !diverged[i]; ++k) {
         sv::zhai_predict(state.vehicles[i], h);
@@ -527,7 +461,7 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
       // Below 1 m/s the creep laws lose meaning: the run stops there (a
       // braking run has stopped: its end, not a failure).
       if (!diverged[i] && s.motion.speed < 1.0) {
-        if (brake)
+        if (braked)
           stopped[i] = 1;
         else
           diverged[i] = sv::Divergence{s.time, type.bodies[0].name, "speed", s.motion.speed,
@@ -561,12 +495,10 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
     // Near a braking run's end every step is written: its last row is where
     // and when it stopped.
     bool near_stop = false;
-    if (brake)
+    if (braked)
       for (const sv::VehicleState& s : state.vehicles) near_stop = near_stop || s.motion.speed < 1.2;
     output_step = k % per_output == 0 || near_stop;
-    const bool was_commanded = brake_commanded;
-    drive();
-    if (brake_commanded && !was_commanded) brake_start_distance = state.vehicles[0].motion.distance;
+    if (driver) driver->drive(state);
     pool.run(work);
     ++summary.steps;
     state.time = state.vehicles[0].time;
@@ -576,6 +508,11 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
         break;
       }
     if (summary.divergence) break;
+    for (std::size_t i = 0; i < n; ++i)
+      if (taken[i] > summary.most_substeps) {
+        summary.most_substeps = taken[i];
+        summary.most_substeps_vehicle = i;
+      }
     if (!zhai) set_inputs();
     if (output_step) finish_row();
     if (std::find(stopped.begin(), stopped.end(), 1) != stopped.end()) {
@@ -586,11 +523,13 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
       for (std::size_t i = 0; i < n; ++i)
         momentum_rate += model.vehicles[i].type->total_mass() * state.vehicles[i].motion.acceleration;
       const double deceleration = std::max(-momentum_rate / model.total_mass(), 1e-3);  // m/s^2
+      const TrainDriver::Application applied =
+          driver->last_application().value_or(TrainDriver::Application{});
       TrainStop& stop = summary.stop.emplace();
       stop.time = state.time;
       stop.distance = m.distance;
-      stop.braking_distance = m.distance - brake_start_distance + 0.5 * m.speed * m.speed / deceleration;
-      stop.braking_time = state.time - o.operation->from_time + m.speed / deceleration;
+      stop.braking_distance = m.distance - applied.distance + 0.5 * m.speed * m.speed / deceleration;
+      stop.braking_time = state.time - applied.time + m.speed / deceleration;
       break;
     }
     if (o.on_step) o.on_step(state);

@@ -115,6 +115,9 @@ void add_wheel_contact(const VehicleType& vehicle, const WheelsetSpec& ws, bool 
     out.vertical += force.z();
     out.lateral -= side * force.y();
     out.longitudinal += force.x();
+    // The tangential force against the wheel's slip over the rail (the
+    // rails' work on the wheel's material, with its sign turned).
+    out.creep_power -= speed * (f.fx * creep.xi_x + f.fy * creep.xi_y);
     if (normal_force > out.contact_angle_normal) {
       out.contact_angle_normal = normal_force;
       out.contact_angle = p.contact_angle;
@@ -292,7 +295,10 @@ void vehicle_accelerations(const VehicleType& vehicle, const TrackInput& track,
     const double applied = inputs.coupler_front.x() + inputs.coupler_rear.x() +
                            inputs.longitudinal_force;
     acceleration = force / mass;
-    *longitudinal = {acceleration, force - applied, applied};
+    double creep_power = 0.0;
+    for (std::size_t k = 0; k < 2 * vehicle.wheelsets.size(); ++k)
+      creep_power += ws.wheels[k].creep_power;
+    *longitudinal = {acceleration, force - applied, applied, creep_power};
   }
   for (std::size_t i = 0; i < nb; ++i) {
     const Body& body = vehicle.bodies[i];

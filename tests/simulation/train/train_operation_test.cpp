@@ -22,28 +22,9 @@ namespace {
 
 using test::library_train;
 using test::MemoryWriter;
+using test::operated;
 
 double weight_of(const vehicle::VehicleType& v) { return v.total_mass() * vehicle::kGravity; }
-
-// An operated run of a train whose vehicle 0 is an HXD3, as the seed-001
-// cases run it: 2e-4 s with the locomotive on two substeps, 100 Hz output,
-// vehicle 0 starting at `start` m; on one thread (ctest runs tests side by
-// side, and the results are bit-identical for any thread count).
-TrainRunOptions operated(const TrainModel& model, double kmh, double duration, double start,
-                         const Operation& operation) {
-  TrainRunOptions o;
-  o.initial_speed = kmh / 3.6;
-  o.duration = duration;
-  o.step = 2e-4;
-  o.substeps.assign(model.vehicles.size(), 1);
-  o.substeps[0] = 2;
-  o.output_interval = 1e-2;
-  o.start_distance = start;
-  o.body_channels = false;
-  o.operation = operation;
-  o.threads = 1;
-  return o;
-}
 
 // w0 = a + b V + c V^2 N/kN at 80 km/h from the files' TB/T 1407
 // coefficients, and at the 10 km/h floor below it; to rounding.
@@ -131,7 +112,7 @@ TEST(TrainOperationLong, ConstantSpeedOnAGrade) {
   const track::DesignLine line({track::Segment::straight(3000.0)}, {{0.0, 0.006, 10000.0}});
   const vehicle::TrackInput track(&line, nullptr);
   TrainRunOptions o =
-      operated(model, 80.0, 90.0, 200.0, Operation{Operation::Mode::kTraction, 80 / 3.6, 0.0});
+      operated(model, 80.0, 90.0, 200.0, Operation{Operation::Mode::kTraction, 80 / 3.6, 0.0, 0.0, {}});
   o.recorded.resize(n);
   std::iota(o.recorded.begin(), o.recorded.end(), std::size_t{0});
   TrainState state(model);
@@ -196,7 +177,7 @@ TEST(TrainOperation, BrakingNeedsEveryVehiclesAirBrake) {
   TrainModel model = library_train("HXD3 + 2*C70-loaded");
   TrainRunOptions o;
   o.initial_speed = 20.0;
-  o.operation = Operation{Operation::Mode::kService, 0.0, 0.0, 160e3};
+  o.operation = Operation{Operation::Mode::kService, 0.0, 0.0, 160e3, {}};
   EXPECT_NE(o.validate(model).find("expected a service reduction in (0, 140] kPa"),
             std::string::npos)
       << o.validate(model);
@@ -227,7 +208,7 @@ double converted_braking_ratio(const TrainModel& model, BrakeCommand command, do
 // The braking distance of HXD3 + 65 loaded C70 from `kmh` on level straight
 // smooth track, the driver's valve moved at 1 s.
 TrainStop braking_run(const TrainModel& model, Operation::Mode mode, double kmh, double reduction) {
-  const TrainRunOptions o = operated(model, kmh, 200.0, 1000.0, Operation{mode, 0.0, 1.0, reduction});
+  const TrainRunOptions o = operated(model, kmh, 200.0, 1000.0, Operation{mode, 0.0, 1.0, reduction, {}});
   TrainState state(model);
   test::NullWriter writer;
   const TrainRunSummary s = run_train(model, {}, o, state, writer);
@@ -276,7 +257,7 @@ TEST(TrainOperationLong, EmergencyBrakingPushesTheRearIntoTheFront) {
   const TrainModel model = library_train("HXD3 + 5*C70-empty + 55*C70-loaded + 5*C70-empty");
   const std::size_t m = model.vehicles.size() - 1;
   TrainRunOptions o =
-      operated(model, 80.0, 200.0, 1000.0, Operation{Operation::Mode::kEmergency, 0.0, 1.0, 0.0});
+      operated(model, 80.0, 200.0, 1000.0, Operation{Operation::Mode::kEmergency, 0.0, 1.0, 0.0, {}});
   std::vector<double> least(m, 0.0), most(m, 0.0);  // N over the run, per coupling
   o.on_step = [&](const TrainState& s) {
     for (std::size_t j = 0; j < m; ++j) {

@@ -57,6 +57,26 @@ class MemoryWriter : public acquisition::RecordWriter {
   std::vector<std::vector<double>> columns;
 };
 
+// An operated run of a train whose vehicle 0 is an HXD3, as the seed-001
+// cases run it: 2e-4 s with the locomotive on two substeps, 100 Hz output,
+// vehicle 0 starting at `start` m; on one thread (ctest runs tests side by
+// side, and the results are bit-identical for any thread count).
+inline TrainRunOptions operated(const TrainModel& model, double kmh, double duration, double start,
+                         const Operation& operation) {
+  TrainRunOptions o;
+  o.initial_speed = kmh / 3.6;
+  o.duration = duration;
+  o.step = 2e-4;
+  o.substeps.assign(model.vehicles.size(), 1);
+  o.substeps[0] = 2;
+  o.output_interval = 1e-2;
+  o.start_distance = start;
+  o.body_channels = false;
+  o.operation = operation;
+  o.threads = 1;
+  return o;
+}
+
 // The train's mass with each wheelset's rotating inertia I_y / r0^2: what a
 // longitudinal force accelerates when the wheels roll (kg).
 inline double rolling_mass(const vehicle::VehicleType& v) {

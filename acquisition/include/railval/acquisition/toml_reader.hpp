@@ -85,6 +85,11 @@ class TomlTableReader {
   std::string key(std::string_view k) const { return fmt::format("{}{}", prefix_, k); }
   const std::string& prefix() const { return prefix_; }
   bool has(std::string_view k) const { return table_.get(k) != nullptr; }
+  // The line of key k's value, else of the table (for checks made later).
+  std::int64_t line_of(std::string_view k) const {
+    const toml::node* node = table_.get(k);
+    return static_cast<std::int64_t>((node != nullptr ? node : &table_)->source().begin.line);
+  }
 
   [[noreturn]] void fail(std::string_view k, const toml::node* node, std::string_view what) const {
     // The offending value's line, else the key's, else the table's.

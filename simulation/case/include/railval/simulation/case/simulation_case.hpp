@@ -44,6 +44,14 @@ struct SimulationCase {
   // [run] substeps = { NAME = s }: Zhai steps per run step of every vehicle
   // of that type (train_run.hpp); set per position when prepared.
   std::vector<std::pair<std::string, int>> substeps;
+  // [operation]: per entry of run.operation's timeline (the mode, then each
+  // [[operation.event]]) the key that sets its figure and its line, for
+  // the checks against the train made when prepared.
+  struct CaseKey {
+    std::string key;
+    std::int64_t line = 0;
+  };
+  std::vector<CaseKey> operation_keys;
 
   bool is_train() const { return !formation.empty(); }
 };

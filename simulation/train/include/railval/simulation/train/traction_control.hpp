@@ -40,6 +40,8 @@ class SpeedController {
   double update(double speed, double dt, double traction_limit, double brake_limit, double rate);
   double force() const { return force_; }
   double set_speed() const { return set_speed_; }
+  // A new set speed; the effort and the integral carry over (no jump).
+  void set_target(double set_speed) { set_speed_ = set_speed; }
 
  private:
   double gain_;       // N per m/s, M / T_p

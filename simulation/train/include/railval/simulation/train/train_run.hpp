@@ -14,7 +14,11 @@
 //      divergence check, and at output steps its channels read there.
 // A vehicle with substeps s > 1 takes s Zhai steps of step / s per train
 // step (in 1, with its inputs held over them): a stiffer vehicle keeps its
-// own accuracy while the others run at the train's step.
+// own accuracy while the others run at the train's step. As a vehicle
+// slows, its substeps rise on their own to keep each within half its
+// wheelsets' creep time constant (vehicle_stepping.hpp: that constant falls
+// with the speed, and at a braking train's last few km/h it is ~1e-5 s);
+// the step after a change starts Zhai's history afresh.
 // No heap allocation inside the loop.
 //
 // Record channels (docs/formats.md "Simulated record"): time_s, then
@@ -37,6 +41,7 @@
 
 #include "railval/acquisition/record.hpp"
 #include "railval/acquisition/record_io.hpp"
+#include "railval/simulation/train/operation.hpp"
 #include "railval/simulation/train/train_state.hpp"
 #include "railval/simulation/vehicle/speed_profile.hpp"
 #include "railval/simulation/vehicle/vehicle_stepping.hpp"
@@ -54,29 +59,14 @@ struct ExternalForce {
 // Where the couplings start inside their slack.
 enum class InitialSlack { kCentred, kBunched, kStretched };
 
-// How the train is driven (a case's [operation]); with it every vehicle
-// meets its running and curve resistance (resistance.hpp), without it none
-// (the forces are the external ones only).
-struct Operation {
-  enum class Mode { kCoast, kTraction, kService, kEmergency } mode = Mode::kCoast;
-  double set_speed = 0.0;  // m/s, kTraction: held by the speed controller
-  // s: kTraction, the train coasts before it; kService / kEmergency, when
-  // the driver's brake valve moves (air_brake.hpp); a braking run ends when
-  // the train has stopped (TrainRunSummary::stop).
-  double from_time = 0.0;
-  double reduction = 0.0;  // Pa of brake-pipe pressure, kService (0, 140 kPa]
-  bool braking() const { return mode == Mode::kService || mode == Mode::kEmergency; }
-};
-inline constexpr double kFullServiceReduction = 140e3;  // Pa at 500 kPa: 120-type valves equalise there
-
 // Where a braking run ended: the first vehicle below 3.6 km/h (the creep
 // laws' floor) stops the run; the rest of the way is taken at the train's
 // last deceleration (mass-weighted over the vehicles).
 struct TrainStop {
   double time = 0.0;      // s
   double distance = 0.0;  // m, vehicle 0's centre when the run ended
-  // m from the driver's valve moving to standstill (vehicle 0): run plus
-  // v^2 / (2 a) at the end (at most ~1 m from 1 m/s).
+  // m from the driver's valve moving (the last application) to standstill
+  // (vehicle 0): run plus v^2 / (2 a) at the end (at most ~1 m from 1 m/s).
   double braking_distance = 0.0;
   double braking_time = 0.0;  // s, the same, plus v / a
 };
@@ -102,14 +92,14 @@ struct TrainRunOptions {
   // m lateral kick on every wheelset of every vehicle after equilibrium.
   double kick = 0.0;
   // Zhai steps per train step of each vehicle (1 to kMaximumSubsteps);
-  // empty: 1 for all.
+  // empty: 1 for all. The least: slower vehicles take more (above).
   std::vector<int> substeps;
   static constexpr int kMaximumSubsteps = 100;
   // Called on the calling thread after the start and after every step
   // (tests, studies); may be empty.
   std::function<void(const TrainState&)> on_step;
   std::string validate(const TrainModel& model) const;  // empty when usable
-  std::string validate_operation(const TrainModel& model) const;  // of `operation`, in validate
+  std::string validate_operation(const TrainModel& model) const;  // of `operation` (operation.hpp), in validate
   std::string validate_timing() const;  // step, duration, output interval, start, blocks
 };
 
@@ -125,6 +115,10 @@ struct TrainRunSummary {
   std::optional<TrainDivergence> divergence;
   std::optional<TrainStop> stop;  // a braking run that came to a stop
   long long steps = 0;
+  // The most substeps a vehicle took, and the first vehicle that took them
+  // (when above its own setting: the creep time constant asked for them).
+  int most_substeps = 1;
+  std::size_t most_substeps_vehicle = 0;
   double simulated_seconds = 0.0;
   double wall_seconds = 0.0;
   std::size_t rows = 0;

@@ -35,6 +35,7 @@ struct LongitudinalBalance {
   double acceleration = 0.0;  // m/s^2 of the frame: (rail + applied) / mass
   double rail = 0.0;          // the rails on the wheels (creep forces) and gravity along the grade
   double applied = 0.0;       // couplers and external forces on the carbody
+  double creep_power = 0.0;   // W dissipated at every wheel's contacts (WheelForces::creep_power)
 };
 
 // The vehicle's prescribed motion along the line.
@@ -110,6 +111,10 @@ struct WheelForces {
   // flank, whichever table zone holds it), and that patch's normal force (N).
   double contact_angle = 0.0, contact_angle_normal = 0.0;
   double wheel_lateral = 0.0;  // m, the table's lateral argument (outward from nominal)
+  // W dissipated by the creep forces: -(Fx slip_x + Fy slip_y) over the
+  // patches, the slip the wheel's material velocity over the rail's (the
+  // spin moment, where a creep law gives one, is not applied and does no work).
+  double creep_power = 0.0;
 };
 
 // How large a workspace must be: the largest of the vehicle types it serves.

@@ -25,6 +25,19 @@ StaticEquilibriumSummary start_vehicle(const VehicleType& vehicle, const TrackIn
                                        const VehicleInputs& inputs, const VehicleStart& start,
                                        VehicleState& state, VehicleWorkspace& workspace);
 
+// The creep forces damp a wheelset's lateral, spin and yaw rates with a time
+// constant tau = m V / (creep coefficient) that falls with the speed V (the
+// creepages are slips over V): a loaded wagon's wheelset spin has ~5e-4 s
+// at 80 km/h, ~2e-5 s at 1 m/s. Zhai's velocity update is second-order
+// Adams-Bashforth, stable for a decay only while dt < tau and accurate
+// while dt < tau / 2: slower trains need smaller steps. Returns tau / V
+// (s per m/s), the least over every wheelset's three rates, measured at the
+// state (central differences of the accelerations in each rate: the model's
+// own creep law and loads, linear at these tiny slips).
+double creep_time_per_speed(const VehicleType& vehicle, const TrackInput& track,
+                            const VehicleInputs& inputs, const VehicleState& state,
+                            VehicleWorkspace& workspace);
+
 // One step of dt (s); the divergence when the new state has left the
 // model's range. No allocation unless it diverges.
 std::optional<Divergence> advance_vehicle(Integrator integrator, const VehicleType& vehicle,
