@@ -9,7 +9,9 @@
 //      1e-4 s;
 //   2. the cost per vehicle per step against a one-vehicle train of a
 //      loaded C70 on the same track, same step;
-//   3. 300 vehicles (HXD3 + 239 loaded + 60 empty C70): the cost per
+//   3. braking to a stop (the substeps a slowing vehicle takes) against
+//      running at constant speed, HXD3 + 10 loaded C70;
+//   4. 300 vehicles (HXD3 + 239 loaded + 60 empty C70): the cost per
 //      vehicle per step against the 66-vehicle train's (linearity), and the
 //      memory each added vehicle takes (resident set growth from 66 to 300
 //      vehicles over 234; the contact tables are shared).
@@ -161,6 +163,18 @@ int main(int argc, char** argv) {
     fmt::print("  emergency braking, 2 threads: {:.3f}x real time ({:.2f} of the traction case's); the "
                "pneumatics alone {:.1f} % of the braked run's wall time\n",
                b2.factor(), b2.factor() / t2.factor(), 100.0 * pneumatics / b2.wall);
+  }
+
+  {
+    // Braking to a stop: as the vehicles slow they take more substeps (the
+    // creep time constant, train_run.hpp); against the same short train at
+    // its constant 80 km/h.
+    const std::string short_train = "HXD3 + 10*C70-loaded";
+    const Timing cruise = steps_only(prepare(short_train), 2, 10.0);
+    const Timing stop = steps_only(prepare(short_train, 0.0, true), 2, 200.0);
+    fmt::print("{}: emergency from 80 km/h to the stop ({:.1f} s simulated), 2 threads: {:.2f} of "
+               "the real-time factor at constant 80 km/h\n",
+               short_train, stop.simulated, stop.factor() / cruise.factor());
   }
 
   const double after66 = resident_bytes();

@@ -14,4 +14,5 @@ set(RAILVAL_SIMULATION_TRAIN_SOURCES
   train/src/traction_control.cpp
   train/src/train_driver.cpp
   train/src/train_model.cpp
+  train/src/train_start.cpp
   train/src/train_run.cpp)

@@ -99,11 +99,23 @@ TEST_F(SimulateCliTest, BadCasesNameFileAndKeyAndWriteNothing) {
 }
 
 TEST_F(SimulateCliTest, DivergedRunExitsNonZeroWithoutOutput) {
-  // A 5 ms step is far beyond the explicit method's stability limit for
-  // the Hertz contact (~150 Hz): the run must stop and say where.
-  std::string text = short_case(1.0);
-  text.replace(text.find("step_s = 1e-4"), 13, "step_s = 5e-3");
-  text.replace(text.find("output_interval_s = 1e-3"), 24, "output_interval_s = 5e-3");
+  // A wagon held back by 300 kN from 10 km/h falls below 3.6 km/h within a
+  // second, where the creep laws lose meaning: the run must stop and say
+  // where. (A too large step is no way to it any more: the vehicles'
+  // substeps keep within their creep time constant, up to 100.)
+  const std::string text = R"(title = "held back"
+formation = "C70-loaded"
+[run]
+duration_s = 5.0
+step_s = 2e-4
+output_interval_s = 1e-2
+start_m = 20.0
+[speed]
+kmh = 10.0
+[[external_force]]
+vehicle = 0
+force_kN = -300.0
+)";
   const auto out = dir_ / "run.csv";
   const auto r = run_railval(
       fmt::format("simulate '{}' -o '{}'", write("d.toml", text).string(), out.string()));

@@ -176,9 +176,10 @@ std::string TrainRunSummary::brief() const {
       rows);
   if (most_substeps > 1)
     out += fmt::format(
-        "\nsubsteps: up to {} per step (vehicle {}; set, or taken to keep within half the "
+        "\nsubsteps: up to {} per step (vehicle {}; set, or taken to keep within 0.7 of the "
         "wheelsets' creep time constant at low speed)",
         most_substeps, most_substeps_vehicle);
+  if (start) out += fmt::format("\n{}", start->brief());
   if (divergence) out += fmt::format("\n{}", divergence->message());
   if (stop)
     out += fmt::format(
@@ -300,11 +301,15 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
   }
   summary.most_substeps = *std::max_element(taken.begin(), taken.end());
   // Vehicle i's substeps for the next step: its own, or more while its step
-  // would pass half its creep time constant at its speed.
+  // would pass 0.7 of its creep time constant at its speed. For a decay at
+  // dt / tau = x, Adams-Bashforth's second root is -0.62 at x = 0.7 (-1,
+  // unstable, at x = 1), and its first, 0.57, is the exact 0.50 within
+  // 0.07: a loaded C70 at 2e-4 s keeps one step down to ~65 km/h (x = 0.56
+  // at 80 km/h, where Zhai is within 1 % of RK4).
   auto substeps_of = [&](std::size_t i) {
     const int own = o.substeps.empty() ? 1 : o.substeps[i];
     const double tau = creep_time[i] * state.vehicles[i].motion.speed;  // s
-    const double needed = std::ceil(o.step / (0.5 * tau) - 1e-9);
+    const double needed = std::ceil(o.step / (0.7 * tau) - 1e-9);
     return needed > own ? static_cast<int>(std::min<double>(needed, TrainRunOptions::kMaximumSubsteps))
                         : own;
   };
@@ -326,6 +331,7 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
   for (std::size_t i = 0; i < n; ++i) weight[i] = model.vehicles[i].type->total_mass() * sv::kGravity;
   std::optional<TrainDriver> driver;
   if (operated) driver.emplace(model, *o.operation, o.step, state);
+  if (operated && o.operation->traction()) summary.start = start_check(model, track, o.start_distance);
   const bool braked = driver && driver->braking();
   // External forces by vehicle (set up once: no search in the loop).
   std::vector<std::vector<ExternalForce>> pushes(n);

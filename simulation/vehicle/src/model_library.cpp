@@ -314,11 +314,12 @@ std::optional<CouplerMounts> read_couplers(const TableReader& top, double outer_
 std::optional<ResistanceLaw> read_resistance(const TableReader& top) {
   const auto t = top.optional_table("resistance");
   if (!t) return std::nullopt;
-  t->only({"running_N_per_kN", "curve_N_m_per_kN"});
+  t->only({"running_N_per_kN", "curve_N_m_per_kN", "start_N_per_kN"});
   const ParameterRegistry<ResistanceLaw>& r = resistance_registry();
   ResistanceLaw w;
   read_vector3(*t, "running_N_per_kN", r, w);
   read_number(*t, "curve_N_m_per_kN", r, w);
+  read_number(*t, "start_N_per_kN", r, w);
   return w;
 }
 

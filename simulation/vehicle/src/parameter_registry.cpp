@@ -487,6 +487,8 @@ ParameterRegistry<ResistanceLaw> make_resistance_registry() {
             [](auto& w) -> auto& { return w.running; });
   t.number(
       "curve_N_m_per_kN", "N m/kN", Range::non_negative(), [](auto& w) -> auto& { return w.curve; });
+  t.number(
+      "start_N_per_kN", "N/kN", Range::non_negative(), [](auto& w) -> auto& { return w.start; });
   return r;
 }
 

@@ -97,10 +97,11 @@ std::string CouplerMounts::validate() const {
 }
 
 std::string ResistanceLaw::validate() const {
-  for (const double x : {running.x(), running.y(), running.z(), curve})
+  for (const double x : {running.x(), running.y(), running.z(), curve, start})
     if (!(std::isfinite(x) && x >= 0.0))
-      return fmt::format("resistance: expected coefficients >= 0, got {}, {}, {} and A = {}",
-                         running.x(), running.y(), running.z(), curve);
+      return fmt::format(
+          "resistance: expected coefficients >= 0, got {}, {}, {}, A = {} and w_q = {}",
+          running.x(), running.y(), running.z(), curve, start);
   return {};
 }
 

@@ -152,6 +152,36 @@ TEST(RunCase, RefusesWhatTheTrainCannotHaveNamingTheCase) {
       << no_resistance;
 }
 
+// Tests the events' checks against the train, each refused with the case
+// file, the event's line and key: a set speed above the locomotive's
+// maximum, power while the brake is applied, a release with no application.
+TEST(RunCase, OperationEventsAreCheckedAgainstTheTrain) {
+  const std::string braking =
+      std::string(kTrain) + "[operation]\nmode = \"service\"\nreduction_kPa = 50.0\n";
+  const std::string fast = refusal(
+      "eventfast.toml", braking + "[[operation.event]]\nat_s = 0.01\naction = \"release\"\n"
+                                  "[[operation.event]]\nat_s = 0.02\naction = \"traction\"\n"
+                                  "set_speed_kmh = 130.0\n");
+  EXPECT_NE(fast.find("eventfast.toml: row 18, channel 'operation.event[2].set_speed_kmh'"),
+            std::string::npos)
+      << fast;
+  EXPECT_NE(fast.find("event 2 at 0.02 s: expected a set speed in [3.6, 120] km/h (HXD3's "
+                      "maximum), got 130 km/h"),
+            std::string::npos)
+      << fast;
+  const std::string braked = refusal(
+      "eventbraked.toml", braking + "[[operation.event]]\nat_s = 0.02\naction = \"traction\"\n");
+  EXPECT_NE(braked.find("row 14, channel 'operation.event[1].action'"), std::string::npos) << braked;
+  EXPECT_NE(braked.find("power while the brake is applied; release it first"), std::string::npos)
+      << braked;
+  const std::string unapplied =
+      refusal("eventunapplied.toml",
+              std::string(kTrain) + "[operation]\nmode = \"traction\"\n"
+                                    "[[operation.event]]\nat_s = 0.02\naction = \"release\"\n");
+  EXPECT_NE(unapplied.find("a release with no application before it"), std::string::npos)
+      << unapplied;
+}
+
 // Tests that a braking train's record has each vehicle's brake pipe and
 // cylinder pressures and its brake force.
 TEST(RunCase, BrakingRecordHasTheBrakeChannels) {

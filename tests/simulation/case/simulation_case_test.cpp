@@ -272,6 +272,71 @@ TEST(SimulationCaseTest, ReadsTheOperation) {
           {"one.toml", "operation", "for a formation"});
 }
 
+// Tests [[operation.event]]: each event's action, time and figure in SI
+// units after the mode, a traction event holding the initial speed unless
+// given one; refused with the event's key and line: events out of time
+// order, an unknown action, a figure for another action, a missing time,
+// and release as the mode.
+TEST(SimulationCaseTest, ReadsTheOperationEvents) {
+  const std::string head = "formation = \"HXD3 + 3*C70-loaded\"\n[run]\nduration_s = 2.0\n"
+                           "[speed]\nkmh = 72.0\n[operation]\nmode = \"service\"\n"
+                           "reduction_kPa = 50.0\nfrom_s = 1.0\n";
+  const SimulationCase c = read_simulation_case(
+      write_case("events.toml", head + "[[operation.event]]\nat_s = 20.0\naction = \"release\"\n"
+                                       "[[operation.event]]\nat_s = 40.0\naction = \"traction\"\n"
+                                       "[[operation.event]]\nat_s = 60.0\naction = \"traction\"\n"
+                                       "set_speed_kmh = 54.0\n"
+                                       "[[operation.event]]\nat_s = 80.0\naction = \"coast\"\n"
+                                       "[[operation.event]]\nat_s = 90.0\naction = \"emergency\"\n"),
+      RAILVAL_VEHICLES_DIR);
+  ASSERT_TRUE(c.run.operation);
+  const std::vector<train::OperationEvent> t = c.run.operation->timeline();
+  ASSERT_EQ(t.size(), 6u);
+  EXPECT_EQ(t[0].action, train::DriverAction::kService);
+  EXPECT_DOUBLE_EQ(t[0].reduction, 50e3);
+  EXPECT_EQ(t[1].action, train::DriverAction::kRelease);
+  EXPECT_EQ(t[1].time, 20.0);
+  EXPECT_EQ(t[2].action, train::DriverAction::kTraction);
+  EXPECT_DOUBLE_EQ(t[2].set_speed, 20.0);  // the initial 72 km/h
+  EXPECT_DOUBLE_EQ(t[3].set_speed, 15.0);
+  EXPECT_EQ(t[4].action, train::DriverAction::kCoast);
+  EXPECT_EQ(t[5].action, train::DriverAction::kEmergency);
+  EXPECT_TRUE(c.run.operation->braking());
+  EXPECT_TRUE(c.run.operation->traction());
+  ASSERT_EQ(c.operation_keys.size(), 6u);
+  EXPECT_EQ(c.operation_keys[0].key, "operation.reduction_kPa");
+  EXPECT_EQ(c.operation_keys[3].key, "operation.event[3].set_speed_kmh");
+  EXPECT_EQ(c.operation_keys[3].line, 19);
+
+  auto refused = [&](const std::string& name, const std::string& events,
+                     std::initializer_list<const char*> fragments) {
+    const std::string message = refusal(write_case(name, head + events));
+    for (const char* f : fragments) EXPECT_NE(message.find(f), std::string::npos) << message;
+  };
+  refused("order.toml",
+          "[[operation.event]]\nat_s = 20.0\naction = \"release\"\n"
+          "[[operation.event]]\nat_s = 20.0\naction = \"traction\"\n",
+          {"order.toml: row 14", "operation.event[2].at_s", "each after the one before (20 s)"});
+  refused("before.toml", "[[operation.event]]\nat_s = 0.5\naction = \"release\"\n",
+          {"operation.event[1].at_s", "(1 s), got 0.5 s"});
+  refused("unknown.toml", "[[operation.event]]\nat_s = 20.0\naction = \"brake\"\n",
+          {"operation.event[1].action", "coast, traction, service, emergency or release",
+           "got 'brake'"});
+  refused("figure.toml",
+          "[[operation.event]]\nat_s = 20.0\naction = \"release\"\nreduction_kPa = 30.0\n",
+          {"operation.event[1].reduction_kPa", "for action = \"service\""});
+  refused("notime.toml", "[[operation.event]]\naction = \"release\"\n",
+          {"operation.event[1].at_s", "missing key"});
+  refused("deep.toml",
+          "[[operation.event]]\nat_s = 20.0\naction = \"service\"\nreduction_kPa = 150.0\n",
+          {"operation.event[1].reduction_kPa", "up to full service, 140 kPa"});
+  const std::string released = refusal(write_case(
+      "modeisrelease.toml", "formation = \"HXD3 + 3*C70-loaded\"\n[run]\nduration_s = 2.0\n"
+                            "[speed]\nkmh = 72.0\n[operation]\nmode = \"release\"\n"));
+  EXPECT_NE(released.find("operation.mode"), std::string::npos) << released;
+  EXPECT_NE(released.find("a release is an [[operation.event]]"), std::string::npos) << released;
+}
+
 // Tests that physically meaningless run settings are refused before a run,
 // with the range and its key: a step of 1e-300 s (the step count would
 // overflow), a duration of 1e12 s, a start 1e308 m along the line, a speed

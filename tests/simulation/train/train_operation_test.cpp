@@ -15,6 +15,7 @@
 #include "railval/simulation/train/air_brake.hpp"
 #include "railval/simulation/train/resistance.hpp"
 #include "railval/simulation/train/traction_control.hpp"
+#include "railval/simulation/train/train_start.hpp"
 #include "train_test_support.hpp"
 
 namespace railval::simulation::train {
@@ -99,6 +100,39 @@ TEST(TractionControl, SpeedControllerSettlesOnTheResistance) {
   EXPECT_NEAR(v, set, 1e-6);
   EXPECT_LE(largest, 300e3);
   EXPECT_LE(fastest_change, rate * (1 + 1e-9));
+}
+
+// Tests TB/T 1407's start check for HXD3 + 65 loaded C70: on level
+// straight track the start resistance is sum W w_q (5 N/kN the locomotive,
+// 3.5 the wagons) to rounding, and the steepest grade it could start on
+// (F - sum W w_q) / sum W; on a 5 per mille grade sum W (w_q + i) within
+// 1e-4 of the grade's share (its sine for its tangent is 1.25e-5; the rest
+// is the line's gradient as sampled at each vehicle, 3e-5 here); it cannot
+// start on 8 per mille.
+TEST(TrainStart, StartResistanceOfTbt1407) {
+  const TrainModel model = library_train("HXD3 + 65*C70-loaded");
+  double weight = 0.0, start = 0.0;  // N
+  for (const TrainVehicle& v : model.vehicles) {
+    weight += weight_of(*v.type);
+    start += 1e-3 * v.type->resistance->start * weight_of(*v.type);
+  }
+  EXPECT_EQ(model.vehicles[0].type->resistance->start, 5.0);
+  EXPECT_EQ(model.vehicles[1].type->resistance->start, 3.5);
+  const StartCheck level = start_check(model, {}, 1000.0);
+  EXPECT_NEAR(level.resistance, start, 1e-9 * start);
+  EXPECT_NEAR(level.effort, 570e3, 1e-6);
+  EXPECT_NEAR(level.steepest_grade, 1e3 * (570e3 - start) / weight, 1e-9);
+  EXPECT_TRUE(level.can_start());
+  std::printf("[figure] %s\n", level.brief().c_str());
+  for (const double grade : {0.005, 0.008}) {
+    const track::DesignLine line({track::Segment::straight(3000.0)}, {{0.0, grade, 10000.0}});
+    const vehicle::TrackInput track(&line, nullptr);
+    const StartCheck c = start_check(model, track, 1500.0);
+    EXPECT_NEAR(c.resistance, start + grade * weight, 1e-4 * grade * weight) << grade;
+    EXPECT_EQ(c.can_start(), 1e3 * grade < level.steepest_grade) << grade;
+  }
+  EXPECT_GT(level.steepest_grade, 5.0);
+  EXPECT_LT(level.steepest_grade, 8.0);
 }
 
 // Tests the traction condition on a 6 per mille grade: HXD3 + 7 C70 held
@@ -245,6 +279,61 @@ TEST(TrainOperationLong, StoppingDistancesAgainstTbt1407) {
                 100.0 * (stop.braking_distance / tbt - 1.0));
     EXPECT_NEAR(stop.braking_distance, tbt, 0.1 * tbt) << c.kmh << " km/h";
   }
+}
+
+// Tests a run of timed events on HXD3 + 10 loaded C70 from 72 km/h, level
+// straight smooth track: a 50 kPa service application at 1 s, a release at
+// 15 s, power at 30 s to hold 72 km/h. Every cylinder applies, then the
+// release runs back along the train (each wagon's cylinder vents below 20
+// kPa, the front before the rear; the HXD3's 30 L of cylinders vent later
+// than a wagon's 11 L through the same exhaust); the brake slowed the train and power brings it
+// back, the demanded effort rising from zero at no more than the
+// locomotive's rate limit.
+TEST(TrainOperationLong, TimedEventsReleaseThenPower) {
+  const TrainModel model = library_train("HXD3 + 10*C70-loaded");
+  const std::size_t n = model.vehicles.size();
+  Operation operation{Operation::Mode::kService, 0.0, 1.0, 50e3, {}};
+  operation.events = {{15.0, DriverAction::kRelease, 0.0, 0.0},
+                      {30.0, DriverAction::kTraction, 72 / 3.6, 0.0}};
+  TrainRunOptions o = operated(model, 72.0, 55.0, 1000.0, operation);
+  o.recorded.resize(n);
+  std::iota(o.recorded.begin(), o.recorded.end(), std::size_t{0});
+  TrainState state(model);
+  MemoryWriter writer(train_record_header(model, o));
+  const TrainRunSummary s = run_train(model, {}, o, state, writer);
+  ASSERT_TRUE(s.ok()) << s.brief();
+  ASSERT_FALSE(s.stop) << s.brief();
+  const std::vector<double>& time = writer.channel("time_s");
+  const std::vector<double>& speed = writer.channel("speed_kmh");
+  const std::vector<double>& traction = writer.channel("V0.traction_kN");
+  auto at = [&](double t) {
+    return static_cast<std::size_t>(std::lower_bound(time.begin(), time.end(), t - 1e-9) - time.begin());
+  };
+  double released_before = 0.0;  // s, the last wagon's release so far
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<double>& cylinder = writer.channel(fmt::format("V{}.brake_cylinder_kPa", i));
+    const double applied = *std::max_element(cylinder.begin() + at(1.0), cylinder.begin() + at(15.0));
+    EXPECT_GT(applied, 50.0) << "V" << i << " did not apply";
+    std::size_t k = at(15.0);
+    while (k < cylinder.size() && cylinder[k] > 20.0) ++k;
+    ASSERT_LT(k, at(30.0)) << "V" << i << " not released before power";
+    std::printf("[figure] V%zu: applied to %.0f kPa, released (below 20 kPa) at %.2f s\n", i,
+                applied, time[k]);
+    if (i == 0) continue;
+    EXPECT_GE(time[k], released_before) << "V" << i << " released before the wagon ahead";
+    released_before = time[k];
+  }
+  // No power while braked, then a rate-limited rise (N/s summed over the locomotives).
+  EXPECT_EQ(*std::max_element(traction.begin(), traction.begin() + at(30.0)), 0.0);
+  const double rate = model.vehicles[0].type->traction->rate;
+  for (std::size_t k = at(30.0); k < time.size(); ++k)
+    EXPECT_LE(1e3 * traction[k], rate * (time[k] - 30.0) + 1.0) << time[k];
+  const double slowest = *std::min_element(speed.begin() + at(15.0), speed.begin() + at(30.0));
+  std::printf("[figure] 72 km/h, 50 kPa service 1-15 s: down to %.1f km/h; %.1f km/h at 55 s "
+              "(power from 30 s)\n",
+              slowest, speed.back());
+  EXPECT_LT(slowest, 70.0);
+  EXPECT_GT(speed.back(), speed[at(30.0)] + 1.0);
 }
 
 // Tests emergency braking of seed 001's group 3 (HXD3 + 5 empty + 55

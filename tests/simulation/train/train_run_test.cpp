@@ -93,10 +93,12 @@ TEST(TrainRunLong, SteadyPullAccelerationAndCouplerForces) {
 // quadrature (couplers are internal: 1e-6 of the impulse, rounding over 10^5
 // steps); and the work of the pull and the rails less the change of kinetic
 // energy is the work done on the connections, the energy they store plus the
-// draft gears' dissipated work.
+// draft gears' dissipated work. From 5 m/s: at 5e-5 s the wagons keep one
+// Zhai step per step there (slower, their creep time constant asks for
+// substeps, train_run.hpp), so the quadrature is the run's.
 TEST(TrainRunLong, SlackRunInMomentumAndEnergy) {
   const TrainModel model = library_train("6*C70-loaded");
-  TrainRunOptions o = options_for(model, 2.0, 5.0, 5e-5);
+  TrainRunOptions o = options_for(model, 5.0, 5.0, 5e-5);
   o.slack = InitialSlack::kBunched;
   const double force = 400e3;
   o.external_forces = {{0, force}};
@@ -152,6 +154,7 @@ TEST(TrainRunLong, SlackRunInMomentumAndEnergy) {
   NullWriter writer;
   const TrainRunSummary summary = run_train(model, {}, o, state, writer);
   ASSERT_TRUE(summary.ok()) << summary.brief();
+  ASSERT_EQ(summary.most_substeps, 1) << summary.brief();
 
   // The slack wave runs back: each coupling takes its slack up after the one
   // in front of it.

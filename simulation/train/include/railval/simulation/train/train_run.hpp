@@ -15,7 +15,7 @@
 // A vehicle with substeps s > 1 takes s Zhai steps of step / s per train
 // step (in 1, with its inputs held over them): a stiffer vehicle keeps its
 // own accuracy while the others run at the train's step. As a vehicle
-// slows, its substeps rise on their own to keep each within half its
+// slows, its substeps rise on their own to keep each within 0.7 of its
 // wheelsets' creep time constant (vehicle_stepping.hpp: that constant falls
 // with the speed, and at a braking train's last few km/h it is ~1e-5 s);
 // the step after a change starts Zhai's history afresh.
@@ -42,6 +42,7 @@
 #include "railval/acquisition/record.hpp"
 #include "railval/acquisition/record_io.hpp"
 #include "railval/simulation/train/operation.hpp"
+#include "railval/simulation/train/train_start.hpp"
 #include "railval/simulation/train/train_state.hpp"
 #include "railval/simulation/vehicle/speed_profile.hpp"
 #include "railval/simulation/vehicle/vehicle_stepping.hpp"
@@ -114,6 +115,9 @@ struct TrainRunSummary {
   std::optional<std::size_t> unsettled;  // first vehicle whose equilibrium failed
   std::optional<TrainDivergence> divergence;
   std::optional<TrainStop> stop;  // a braking run that came to a stop
+  // An operation with traction: could the train start where it began (the
+  // calculation rule's check; the run itself begins at its initial speed)?
+  std::optional<StartCheck> start;
   long long steps = 0;
   // The most substeps a vehicle took, and the first vehicle that took them
   // (when above its own setting: the creep time constant asked for them).

@@ -29,8 +29,8 @@ StaticEquilibriumSummary start_vehicle(const VehicleType& vehicle, const TrackIn
 // constant tau = m V / (creep coefficient) that falls with the speed V (the
 // creepages are slips over V): a loaded wagon's wheelset spin has ~5e-4 s
 // at 80 km/h, ~2e-5 s at 1 m/s. Zhai's velocity update is second-order
-// Adams-Bashforth, stable for a decay only while dt < tau and accurate
-// while dt < tau / 2: slower trains need smaller steps. Returns tau / V
+// Adams-Bashforth, stable for a decay only while dt < tau (train_run.hpp keeps
+// dt < 0.7 tau): slower trains need smaller steps. Returns tau / V
 // (s per m/s), the least over every wheelset's three rates, measured at the
 // state (central differences of the accelerations in each rate: the model's
 // own creep law and loads, linear at these tiny slips).

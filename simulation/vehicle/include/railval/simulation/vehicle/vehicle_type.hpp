@@ -186,7 +186,8 @@ struct ResistanceLaw {
   // (a, b, c) of the running resistance w0 = a + b V + c V^2 (N/kN).
   Eigen::Vector3d running = Eigen::Vector3d::Zero();
   double curve = 0.0;                // A of w_r = A / R (N/kN, R in m)
-  std::string validate() const;      // empty when a, b, c, A >= 0 and finite
+  double start = 0.0;                // w_q, N/kN: to start from standstill (train_start.hpp)
+  std::string validate() const;      // empty when a, b, c, A, w_q >= 0 and finite
 };
 
 // A locomotive's traction and electric brake (SI): the effort at the wheel
