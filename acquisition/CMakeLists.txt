@@ -6,6 +6,7 @@ railval_add_module(acquisition
     src/csv_table.cpp
     src/hdf5_record_io.cpp
     src/input_error.cpp
+    src/input_files.cpp
     src/line_input.cpp
     src/number_format.cpp
     src/progress.cpp

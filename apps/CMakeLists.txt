@@ -2,7 +2,7 @@
 # work is done by the module libraries. The subcommands are one library
 # (railval_commands) that the program and the CLI tests link, so nothing is
 # compiled twice.
-add_library(railval_cli_support STATIC railval/cli_ranges.cpp)
+add_library(railval_cli_support STATIC railval/cli_ranges.cpp railval/output_guard.cpp)
 target_include_directories(railval_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(railval_cli_support PUBLIC railval::acquisition PRIVATE railval_build_flags)
 

@@ -1,17 +1,21 @@
 #include "railval/acquisition/atomic_output.hpp"
 
+#include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
 #include <csignal>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
 #include "railval/acquisition/input_error.hpp"
+
 
 namespace railval::acquisition {
 namespace {
@@ -65,6 +69,7 @@ void install_interrupt_cleanup() {
 }
 
 AtomicOutput::AtomicOutput(std::filesystem::path target) : target_(std::move(target)) {
+  if (target_.has_parent_path()) std::filesystem::create_directories(target_.parent_path());
   // Same directory as the target so the final rename stays on one filesystem.
   temporary_ = target_;
   temporary_ += ".tmp" + std::to_string(::getpid());
@@ -91,28 +96,7 @@ void AtomicOutput::commit() {
   slot_ = -1;
 }
 
-void refuse_overwriting_inputs(const std::filesystem::path& output,
-                               std::initializer_list<std::filesystem::path> inputs) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path normal_output = fs::weakly_canonical(output, ec);
-  for (const fs::path& input : inputs) {
-    if (input.empty()) continue;
-    bool same = false;
-    if (fs::exists(output, ec) && fs::exists(input, ec)) {
-      same = fs::equivalent(output, input, ec);
-    } else {
-      same = !normal_output.empty() && normal_output == fs::weakly_canonical(input, ec);
-    }
-    if (same) {
-      throw_input_error({output.string()}, "expected an output other than the input '" +
-                                               input.string() + "' (inputs are never overwritten)");
-    }
-  }
-}
-
 void write_file_atomically(const std::filesystem::path& target, std::string_view text) {
-  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
   AtomicOutput output(target);
   std::ofstream out(output.temporary(), std::ios::binary | std::ios::trunc);
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
@@ -122,6 +106,37 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
                              output.temporary().string() + ")");
   }
   output.commit();
+}
+
+void check_output_path(const std::filesystem::path& output, std::string_view option) {
+  namespace fs = std::filesystem;
+  const std::string name = fmt::format("{} {}", option, output.string());
+  std::error_code ec;
+  if (output.empty()) throw_input_error({option}, "expected an output path, got an empty one");
+  if (fs::is_directory(output, ec)) {
+    throw_input_error({name}, "expected a file to write, got a directory");
+  }
+  if (fs::exists(output, ec) && !fs::is_regular_file(output, ec)) {
+    throw_input_error({name}, "expected a file to write, got a special file");
+  }
+  // The nearest folder that exists; the folders below it will be created.
+  fs::path folder = output.parent_path();
+  if (folder.empty()) folder = ".";
+  while (!fs::exists(folder, ec) && folder.has_parent_path() && folder != folder.parent_path())
+    folder = folder.parent_path();
+  if (!fs::exists(folder, ec)) folder = ".";
+  if (!fs::is_directory(folder, ec)) {
+    throw_input_error({name}, fmt::format("expected a folder at '{}', got a file",
+                                          folder.string()));
+  }
+  const fs::path probe = folder / (".railval-probe" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0) {
+    throw_input_error({name}, fmt::format("cannot write in the folder '{}': {}", folder.string(),
+                                          std::strerror(errno)));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 }  // namespace railval::acquisition

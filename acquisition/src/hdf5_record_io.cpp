@@ -15,6 +15,7 @@
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/number_format.hpp"
 #include "record_io_internal.hpp"
 
@@ -173,6 +174,7 @@ class Hdf5RecordReader final : public RecordReader {
                       "corrupt?): {}",
                       hdf5_error_detail()));
     }
+    note_input_file(path_);
     root_ = Hid(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose);
     if (!root_.valid()) {
       fail(fmt::format("cannot open the root group: {}", hdf5_error_detail()));

@@ -19,6 +19,7 @@
 #pragma GCC diagnostic pop
 
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 
 namespace railval::acquisition::detail {
 namespace {
@@ -96,15 +97,9 @@ LineInput::~LineInput() = default;
 
 std::unique_ptr<LineInput> LineInput::open(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::FILE* file = std::fopen(name.c_str(), "rb");
-  if (file == nullptr) {
-    throw_input_error({name}, fmt::format("cannot open for reading: {}", std::strerror(errno)));
-  }
+  std::FILE* file = open_input_file(path, "CSV file");  // a regular file, noted as an input
   struct stat info {};
-  if (::fstat(::fileno(file), &info) != 0 || !S_ISREG(info.st_mode)) {
-    std::fclose(file);
-    throw_input_error({name}, "expected a regular file, got a directory or special file");
-  }
+  ::fstat(::fileno(file), &info);
 #ifdef POSIX_FADV_SEQUENTIAL
   ::posix_fadvise(::fileno(file), 0, 0, POSIX_FADV_SEQUENTIAL);
 #endif
@@ -149,6 +144,8 @@ bool LineInput::next(std::string_view& line) {
   previous_line_ = text;
   line_number_ = static_cast<std::int64_t>(reader_->get_file_line());
   line = std::string_view(text, std::strlen(text));
+  // A UTF-8 byte-order mark (Windows editors write one) is not part of the header.
+  if (line_number_ == 1 && line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);
   return true;
 }
 

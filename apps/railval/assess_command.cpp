@@ -6,11 +6,11 @@
 #include <memory>
 #include <string>
 
-#include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/input_error.hpp"
 #include "railval/assessment/assess.hpp"
 #include "railval/assessment/standard_profile.hpp"
 #include "railval/commands.hpp"
+#include "railval/output_guard.hpp"
 
 namespace railval::app {
 namespace {
@@ -44,27 +44,9 @@ void run_assess(const AssessCommandOptions& cli) {
   const std::filesystem::path settings = assessment::settings_path_for(output);
   const std::filesystem::path by_vehicle(cli.by_vehicle);
   // Before reading a long record: never write over an input, nor one output over another.
-  for (const std::filesystem::path& target : {output, settings, by_vehicle}) {
-    if (target.empty()) continue;
-    acquisition::refuse_overwriting_inputs(
-        target, {std::filesystem::path(cli.forces), std::filesystem::path(cli.sections),
-                 std::filesystem::path(cli.profile_file)});
-  }
-  if (!by_vehicle.empty()) {
-    std::error_code ec;
-    const auto normal = std::filesystem::weakly_canonical(by_vehicle, ec);
-    for (const std::filesystem::path& other : {output, settings}) {
-      if (normal == std::filesystem::weakly_canonical(other, ec)) {
-        throw_input_error({.file = by_vehicle.string()},
-                          fmt::format("expected a per-vehicle summary path other than the output "
-                                      "'{}'",
-                                      other.string()));
-      }
-    }
-  }
+  check_outputs({{"-o", output}, {"-o (settings beside it)", settings}, {"--by-vehicle", by_vehicle}},
+                {cli.forces, cli.sections, cli.profile_file});
   const assessment::AssessmentResult result = assessment::assess_file(cli.forces, options);
-  if (output.has_parent_path()) std::filesystem::create_directories(output.parent_path());
-  if (by_vehicle.has_parent_path()) std::filesystem::create_directories(by_vehicle.parent_path());
   if (by_vehicle.empty()) {
     assessment::write_indices(result, output);
   } else {

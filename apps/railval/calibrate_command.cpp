@@ -5,12 +5,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/input_error.hpp"
 #include "railval/calibration/calibration_toml.hpp"
 #include "railval/calibration/fit.hpp"
 #include "railval/calibration/load_steps.hpp"
 #include "railval/commands.hpp"
+#include "railval/output_guard.hpp"
 
 namespace railval::app {
 
@@ -49,7 +49,7 @@ void add_calibrate_command(CLI::App& app) {
     if (const std::string bad = args->options.validate(); !bad.empty()) {
       throw_input_error({"command line", 0, {}}, bad);
     }
-    acquisition::refuse_overwriting_inputs(args->output, {args->steps});
+    check_outputs({{"-o", args->output}}, {args->steps});
     const auto steps = calibration::read_load_steps(args->steps);
     calibration::Calibration cal;
     const calibration::FitSummary summary =

@@ -21,6 +21,7 @@
 #include "railval/cli_ranges.hpp"
 #include "railval/contact_commands.hpp"
 #include "railval/contact_wheelset_options.hpp"
+#include "railval/output_guard.hpp"
 #include "railval/simulation/contact/equivalent_conicity.hpp"
 
 namespace railval::app {
@@ -134,9 +135,8 @@ void run_conicity(const ConicityCommandOptions& cli) {
                       fmt::format("expected amplitudes > 0 mm, got '{}'", cli.amplitudes));
   }
   const std::filesystem::path output(cli.output);
-  acquisition::refuse_overwriting_inputs(
-      output, {cli.delta_r, cli.wheelset.wheel_left, cli.wheelset.wheel_right,
-               cli.wheelset.rail_left, cli.wheelset.rail_right});
+  check_outputs({{"-o", output}}, {cli.delta_r, cli.wheelset.wheel_left, cli.wheelset.wheel_right,
+                                   cli.wheelset.rail_left, cli.wheelset.rail_right});
 
   const std::string source = cli.delta_r.empty() ? "wheelset profiles" : cli.delta_r;
   std::vector<double> tan_gamma_e;

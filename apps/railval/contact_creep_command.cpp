@@ -18,6 +18,7 @@
 #include "railval/acquisition/input_error.hpp"
 #include "railval/acquisition/number_format.hpp"
 #include "railval/contact_commands.hpp"
+#include "railval/output_guard.hpp"
 #include "railval/simulation/contact/creep.hpp"
 #include "railval/simulation/contact/kalker_coefficients.hpp"
 
@@ -116,7 +117,7 @@ CreepCase read_case(const CsvTable& table, std::size_t row) {
 
 void run_creep(const CreepCommandOptions& cli) {
   const sc::CreepModel model = sc::parse_creep_model(cli.model);
-  acquisition::refuse_overwriting_inputs(cli.output, {cli.cases});
+  check_outputs({{"-o", cli.output}}, {cli.cases});
   const CsvTable table = CsvTable::read(cli.cases);
   for (std::string_view name : kRequiredColumns) table.require_column(name);
   for (std::string_view name : kOutputColumns) {

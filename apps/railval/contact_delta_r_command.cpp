@@ -11,6 +11,7 @@
 #include "railval/cli_ranges.hpp"
 #include "railval/contact_commands.hpp"
 #include "railval/contact_wheelset_options.hpp"
+#include "railval/output_guard.hpp"
 
 namespace railval::app {
 namespace {
@@ -35,8 +36,7 @@ void append_wheel(std::string& row, const sc::WheelContact& w) {
 void run_delta_r(const DeltaRCommandOptions& cli) {
   const std::vector<double> y_mm = parse_range(cli.y_mm, "--y-mm");
   const WheelsetOptions& w = cli.wheelset;
-  acquisition::refuse_overwriting_inputs(cli.output,
-                                         {w.wheel_left, w.wheel_right, w.rail_left, w.rail_right});
+  check_outputs({{"-o", cli.output}}, {w.wheel_left, w.wheel_right, w.rail_left, w.rail_right});
   const WheelsetProfiles profiles(w);
   const sc::WheelsetGeometry geometry(profiles.setup);
   std::string text =

@@ -7,6 +7,7 @@
 #include "railval/calibration/convert.hpp"
 #include "railval/cli_ranges.hpp"
 #include "railval/commands.hpp"
+#include "railval/output_guard.hpp"
 
 namespace railval::app {
 
@@ -51,6 +52,7 @@ void add_convert_command(CLI::App& app) {
     if (!args->strain_unit.empty()) options.strain_unit = args->strain_unit;
     options.keep_strain = args->keep_strain;
     options.block_rows = args->block_rows;
+    check_outputs({{"-o", args->output}}, {args->input, args->calibration});
     const calibration::Calibration cal = calibration::read_calibration_toml(args->calibration);
     const calibration::ConvertSummary summary =
         calibration::convert_record(args->input, cal, options, args->output);

@@ -15,6 +15,7 @@
 #include "railval/acquisition/number_format.hpp"
 #include "railval/cli_ranges.hpp"
 #include "railval/commands.hpp"
+#include "railval/output_guard.hpp"
 #include "railval/simulation/vehicle/critical_speed.hpp"
 #include "railval/simulation/vehicle/model_library.hpp"
 
@@ -73,11 +74,13 @@ void run_critical_speed(const CriticalSpeedCommandOptions& cli) {
   const double kick_mm = std::isnan(cli.kick_mm) ? (limit_cycle ? 10.0 : 3.0) : cli.kick_mm;
   require_positive(kick_mm, "--kick-mm");
   const fs::path file = vehicle_file(cli);
-  if (!cli.output.empty()) acquisition::refuse_overwriting_inputs(cli.output, {file});
+  check_outputs({{"-o", cli.output}}, {file});
 
   sv::ContactTableCache cache;
   fmt::print(stderr, "building the contact tables of {} ...\n", cli.vehicle);
   const sv::VehicleType vehicle = sv::load_vehicle_type(file, cache);
+  // The vehicle file, its based_on chain, profiles and tables are read now.
+  refuse_outputs_over_read_inputs({{"-o", cli.output}});
   // One line per speed tried (each is seconds to a minute of simulation).
   const auto report = [&](double v, double value) {
     if (linear)

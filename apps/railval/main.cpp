@@ -10,11 +10,14 @@
 
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/commands.hpp"
 
 int main(int argc, char** argv) {
   // Ctrl-C / SIGTERM: no unfinished output left behind.
   railval::acquisition::install_interrupt_cleanup();
+  // Every file read is noted, so that no output replaces one.
+  railval::acquisition::note_input_files();
   CLI::App app{
       "railval: strain-gauge wheelset records -> calibrated wheel-rail forces -> safety and "
       "ride indices (GB/T 5599, EN 14363)"};

@@ -13,6 +13,7 @@
 #include "railval/acquisition/progress.hpp"
 #include "railval/acquisition/record_io.hpp"
 #include "railval/commands.hpp"
+#include "railval/output_guard.hpp"
 #include "railval/simulation/case/run_case.hpp"
 #include "railval/simulation/vehicle/model_library.hpp"
 
@@ -45,7 +46,7 @@ void run_simulate(const SimulateOptions& cli) {
     throw CLI::ValidationError("simulate", "expected CASE.toml and -o OUT.h5|OUT.csv");
   const fs::path output(cli.output);
   acquisition::record_format_for(output);  // refuses an unknown extension before the run
-  acquisition::refuse_overwriting_inputs(output, {fs::path(cli.case_file)});
+  check_outputs({{"-o", output}}, {fs::path(cli.case_file)});
   const simulation::SimulationCase c = simulation::read_simulation_case(cli.case_file, cli.library);
 
   sv::ContactTableCache cache;
@@ -57,6 +58,8 @@ void run_simulate(const SimulateOptions& cli) {
     fmt::print(stderr, "{} vehicles, {:.1f} t, {} contact tables shared by all\n",
                prepared.model().vehicles.size(), prepared.model().total_mass() * 1e-3,
                cache.size());
+  // Everything the run reads is read now: the case, vehicle files, profiles, irregularities.
+  refuse_outputs_over_read_inputs({{"-o", output}});
 
   // More than 2 GB of values: say so before the run (a [record] list or a
   // longer output interval keeps less).
@@ -67,7 +70,6 @@ void run_simulate(const SimulateOptions& cli) {
                "[record] vehicles = [...] or a longer output_interval_s keeps less\n",
                bytes * 1e-9, prepared.header().channels.size(), prepared.options().duration,
                prepared.options().output_interval);
-  if (output.has_parent_path()) fs::create_directories(output.parent_path());
   const std::unique_ptr<acquisition::RecordWriter> writer =
       acquisition::create_record(output, prepared.header());
   acquisition::Progress progress("simulate");

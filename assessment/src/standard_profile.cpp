@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/number_format.hpp"
 #include "railval/acquisition/toml_text.hpp"
 
@@ -590,9 +591,10 @@ void apply_profile_text(StandardProfile& profile, std::string_view text, std::st
 }
 
 void apply_profile_file(StandardProfile& profile, const std::string& path) {
+  const std::string text = acquisition::read_input_text(path, "profile override file");
   toml::table table;
   try {
-    table = toml::parse_file(path);
+    table = toml::parse(text, std::string_view(path));
   } catch (const toml::parse_error& e) {
     throw_input_error(
         {.file = path, .row = static_cast<std::int64_t>(e.source().begin.line)},

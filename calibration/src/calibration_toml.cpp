@@ -16,6 +16,7 @@
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/toml_text.hpp"
 #include "railval/calibration/load_steps.hpp"
 
@@ -362,11 +363,8 @@ void write_calibration_toml(const Calibration& calibration, const std::filesyste
 }
 
 Calibration read_calibration_toml(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw_input_error({path.string(), 0, {}}, "cannot open the calibration file");
-  std::ostringstream buffer;
-  buffer << file.rdbuf();
-  return parse_calibration_toml(buffer.str(), path.string());
+  return parse_calibration_toml(acquisition::read_input_text(path, "calibration file"),
+                                path.string());
 }
 
 Calibration parse_calibration_toml(std::string_view text, const std::string& name) {

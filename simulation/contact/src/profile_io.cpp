@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/number_format.hpp"
 
 namespace railval::simulation::contact {
@@ -22,8 +23,7 @@ namespace {
 constexpr double kMPerMm = 1e-3;
 
 std::vector<std::string> read_lines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error({path}, "expected a readable profile file, got none at this path");
+  std::istringstream in(acquisition::read_input_text(path, "profile file"));
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) {

@@ -5,12 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
+#include <sstream>
 #include <numbers>
 #include <stdexcept>
 #include <string_view>
 
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/number_format.hpp"
 
 namespace railval::simulation::contact {
@@ -55,8 +56,7 @@ double touch_height(const SinglePointRow& row, double rho) {
 }  // namespace
 
 SinglePointTable read_rsgeo_table(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error({path}, "expected a readable RSGEO contact table, got none here");
+  std::istringstream in(acquisition::read_input_text(path, "RSGEO contact table"));
   SinglePointTable table;
   table.source = path;
   std::string line;

@@ -1,18 +1,20 @@
 #pragma once
 // An output file written under a temporary name beside the target and renamed
 // onto it on commit(); removed if the object dies uncommitted. Every railval
-// output goes through this so a failure leaves no partial file. Live
+// output goes through this so a failure leaves no partial file, and every
+// output's missing folders are created here (the one rule for all commands;
+// check_output_path() refuses what cannot be created or written). Live
 // temporaries are also known to a signal handler (install_interrupt_cleanup)
 // so that Ctrl-C or SIGTERM leaves none behind either.
 
 #include <filesystem>
-#include <initializer_list>
 #include <string_view>
 
 namespace railval::acquisition {
 
 class AtomicOutput {
  public:
+  // Creates the target's missing folders (throws std::filesystem_error).
   explicit AtomicOutput(std::filesystem::path target);
   ~AtomicOutput();
   AtomicOutput(const AtomicOutput&) = delete;
@@ -37,13 +39,15 @@ class AtomicOutput {
 void install_interrupt_cleanup();
 
 // Writes `text` to `target` through an AtomicOutput (small outputs: tables,
-// settings), creating the target's folder if needed. Throws std::runtime_error when the file cannot be written.
+// settings). Throws std::runtime_error when the file cannot be written.
 void write_file_atomically(const std::filesystem::path& target, std::string_view text);
 
-// Throws InputError naming `output` when it is the same file as one of
-// `inputs` (same inode when both exist, else the same normalised path), so a
-// command never overwrites what it reads.
-void refuse_overwriting_inputs(const std::filesystem::path& output,
-                               std::initializer_list<std::filesystem::path> inputs);
+// Refuses, before any work, an output that could not be written at its end:
+// an existing directory, a path through a file ("a.csv/out.h5"), or a folder
+// in which no file can be created (permissions, a read-only file system; a
+// file is created there and removed to find out). Missing folders are not an
+// error: AtomicOutput creates them. Throws InputError naming `option` ("-o")
+// and the path.
+void check_output_path(const std::filesystem::path& output, std::string_view option);
 
 }  // namespace railval::acquisition

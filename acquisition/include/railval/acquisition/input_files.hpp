@@ -1,0 +1,49 @@
+#pragma once
+// The files a run reads. Every reader opens its file through
+// read_input_text() or open_input_file(), which refuse what is not a readable
+// regular file with a plain message and note the file's identity (device
+// and inode); refuse_overwriting_inputs() then compares an output with every
+// file noted so far, so a different spelling, a symbolic or a hard link of an
+// input is caught, whichever reader (case, vehicle file and its based_on
+// chain, profile, contact table, irregularities, calibration, ...) read it.
+// Noting starts with note_input_files() (main() calls it: one process, one
+// run); until then only the inputs passed to the check are compared.
+
+#include <cstdio>
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace railval::acquisition {
+
+// Opens `file` for reading in binary mode and notes it as an input of this
+// run. Throws InputError naming the file: "no such file", "is a directory,
+// expected a file", or the system's reason it cannot be read. `what` names
+// the file's role in messages ("vehicle file").
+std::FILE* open_input_file(const std::filesystem::path& file, std::string_view what);
+
+// The whole file as text (open_input_file), without a leading UTF-8
+// byte-order mark (Windows editors write one; no railval format uses it).
+std::string read_input_text(const std::filesystem::path& file, std::string_view what);
+
+// From now on, every input opened is noted (call once, early in main).
+void note_input_files();
+
+// Notes a file a reader opened by other means (HDF5) as an input.
+void note_input_file(const std::filesystem::path& file);
+
+// The inputs noted so far in this process, as they were named when read.
+std::vector<std::filesystem::path> noted_input_files();
+
+// Throws InputError when `output` is the same file as an input of this run:
+// one noted so far, or one of `inputs` (named on the command line, not yet
+// read). Existing files compare by device and inode, a file that does not
+// exist yet by its normalised path. `option` names the output in the message
+// ("-o", "--by-vehicle"; empty: the output's path alone).
+void refuse_overwriting_inputs(const std::filesystem::path& output,
+                               std::initializer_list<std::filesystem::path> inputs = {},
+                               std::string_view option = {});
+
+}  // namespace railval::acquisition
