@@ -8,6 +8,7 @@ railval_add_test(acquisition_tests
     csv_table_test.cpp
     hdf5_record_io_test.cpp
     input_error_test.cpp
+    input_files_test.cpp
     line_input_test.cpp
     number_format_test.cpp
     progress_test.cpp

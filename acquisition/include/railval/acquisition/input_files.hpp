@@ -39,8 +39,8 @@ std::vector<std::filesystem::path> noted_input_files();
 
 // Throws InputError when `output` is the same file as an input of this run:
 // one noted so far, or one of `inputs` (named on the command line, not yet
-// read). Existing files compare by device and inode, a file that does not
-// exist yet by its normalised path. `option` names the output in the message
+// read). Files that both exist compare by device and inode, others by their
+// normalised paths. `option` names the output in the message
 // ("-o", "--by-vehicle"; empty: the output's path alone).
 void refuse_overwriting_inputs(const std::filesystem::path& output,
                                std::initializer_list<std::filesystem::path> inputs = {},
