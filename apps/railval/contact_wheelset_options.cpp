@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "railval/acquisition/input_error.hpp"
@@ -14,6 +15,17 @@ namespace railval::app {
 namespace {
 
 constexpr double kMm = 1e-3;  // m per mm
+namespace sc = simulation::contact;
+
+// A profile named by a --wheel-* (role wheel) or --rail-* option: a
+// two-column file whose name says neither kind takes the option's, and with
+// --profile-kind-from-option every two-column file does.
+sc::Profile read_as(const std::string& path, sc::ProfileKind role, bool kind_from_option) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (kind_from_option && ext != ".prw" && ext != ".prr")
+    return sc::read_two_column_profile(path, role);
+  return sc::read_profile(path, role);
+}
 
 void require_positive(double value, const char* option) {
   if (!(value > 0.0) || !std::isfinite(value)) {
@@ -57,6 +69,11 @@ std::vector<CLI::Option*> add_wheelset_options(CLI::App& sub, WheelsetOptions& o
                      "lies 70 mm outside its inner face (S1002, UIC 519)")
           ->capture_default_str());
   added.push_back(sub.add_flag(
+      "--profile-kind-from-option", o.kind_from_option,
+      "read every two-column profile file as the option naming it says (--wheel-*: wheel, "
+      "--rail-*: rail) whatever its name (default: a name starting with R is a wheel, S a rail; "
+      "any other name takes the option's kind)"));
+  added.push_back(sub.add_flag(
       "--no-roll", o.no_roll,
       "shift the wheelset without rolling it, each wheel lowered onto its rail: the convention "
       "of the EN 15302 Annex E reference functions (default: the rigid wheelset rolls so both "
@@ -65,10 +82,10 @@ std::vector<CLI::Option*> add_wheelset_options(CLI::App& sub, WheelsetOptions& o
 }
 
 WheelsetProfiles::WheelsetProfiles(const WheelsetOptions& o)
-    : wheel_left(simulation::contact::read_profile(o.wheel_left)),
-      wheel_right(simulation::contact::read_profile(o.wheel_right)),
-      rail_left(simulation::contact::read_profile(o.rail_left)),
-      rail_right(simulation::contact::read_profile(o.rail_right)) {
+    : wheel_left(read_as(o.wheel_left, sc::ProfileKind::kWheel, o.kind_from_option)),
+      wheel_right(read_as(o.wheel_right, sc::ProfileKind::kWheel, o.kind_from_option)),
+      rail_left(read_as(o.rail_left, sc::ProfileKind::kRail, o.kind_from_option)),
+      rail_right(read_as(o.rail_right, sc::ProfileKind::kRail, o.kind_from_option)) {
   require_positive(o.gauge_mm, "--gauge-mm");
   require_positive(o.gauge_depth_mm, "--gauge-depth-mm");
   require_positive(o.diameter_left_mm, "--diameter-left-mm");
@@ -94,9 +111,15 @@ WheelsetProfiles::WheelsetProfiles(const WheelsetOptions& o)
                                                {&rail_right, "--rail-right", false}}) {
     const bool is_wheel = profile->kind() == simulation::contact::ProfileKind::kWheel;
     if (is_wheel != wheel) {
-      throw_input_error({profile->source(), 0, option},
-                        fmt::format("expected a {} profile, got a {} profile",
-                                    wheel ? "wheel" : "rail", is_wheel ? "wheel" : "rail"));
+      throw_input_error(
+          {profile->source(), 0, option},
+          fmt::format("expected a {} profile, got a {} profile (by its {}; a two-column file "
+                      "named otherwise is read as its option says with --profile-kind-from-option)",
+                      wheel ? "wheel" : "rail", is_wheel ? "wheel" : "rail",
+                      std::filesystem::path(profile->source()).extension() == ".prw" ||
+                              std::filesystem::path(profile->source()).extension() == ".prr"
+                          ? "SIMPACK header"
+                          : "file name"));
     }
   }
   setup.wheel_left = &wheel_left;

@@ -23,6 +23,7 @@ struct WheelsetOptions {
   double rail_inclination = 40.0;  // 1:N, 0 = the rail file is already inclined
   double flange_back_mm = 1360.0;  // between the inner faces of the wheels
   bool no_roll = false;            // keep the wheelset level (the EN 15302 Annex E convention)
+  bool kind_from_option = false;   // two-column files: the option's kind, whatever the name
 };
 
 // Registers --wheel-left ... --flange-back-mm on `sub`; the four profile

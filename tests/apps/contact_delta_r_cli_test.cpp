@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "cli_test_support.hpp"
@@ -77,6 +80,63 @@ TEST_F(ContactDeltaRCliTest, RefusesBadInclinationAndSwappedProfiles) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--flange-back-mm"), std::string::npos) << r.output;
   EXPECT_EQ(files_in_dir(), 0u);
+}
+
+// Profile files named neither R*/S* nor .prw/.prr take the kind of the option
+// naming them; a wheel file named S* (S1002) is read as a wheel with
+// --profile-kind-from-option; missing files, directories and byte-order
+// marks are named as such, not read as empty or as a third field.
+TEST_F(ContactDeltaRCliTest, ProfileKindMissingFilesDirectoriesAndByteOrderMarks) {
+  const auto copy_as = [&](const std::string& from, const std::string& to, bool bom) {
+    std::ifstream in(kProfiles + "/" + from);
+    std::ofstream out(dir_ / to);
+    if (bom) out << "\xEF\xBB\xBF";
+    out << in.rdbuf();
+    return (dir_ / to).string();
+  };
+  const std::string wheel = copy_as("RUIC519A.dat", "wheel_a.txt", true);
+  const std::string s_wheel = copy_as("RUIC519A.dat", "S1002_like.dat", false);
+  const std::string rail = copy_as("SUIC519A.dat", "uic_rail.txt", true);
+  const auto profiles = [&](const std::string& w, const std::string& r) {
+    return fmt::format("--wheel-left '{0}' --wheel-right '{0}' --rail-left '{1}' "
+                       "--rail-right '{1}' --rail-inclination 0 --y-mm -2:1:2",
+                       w, r);
+  };
+  const std::string out = (dir_ / "out" / "dr.csv").string();
+  test::RunResult r =
+      test::run_railval(fmt::format("contact delta-r {} -o '{}'", profiles(wheel, rail), out));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string reference = (dir_ / "out" / "reference.csv").string();
+  r = test::run_railval(fmt::format(
+      "contact delta-r {} -o '{}'",
+      profiles(kProfiles + "/RUIC519A.dat", kProfiles + "/SUIC519A.dat"), reference));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The same geometry as the shipped files give: the BOM changed nothing.
+  EXPECT_EQ(acquisition::CsvTable::read(out).rows(), 5u);
+  std::ifstream a(out), b(reference);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
+            std::string(std::istreambuf_iterator<char>(b), {}));
+
+  r = test::run_railval(fmt::format("contact delta-r {} -o '{}'", profiles(s_wheel, rail), out));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("expected a wheel profile, got a rail profile (by its file name"),
+            std::string::npos)
+      << r.output;
+  r = test::run_railval(fmt::format("contact delta-r {} --profile-kind-from-option -o '{}'",
+                                    profiles(s_wheel, rail), out));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+
+  r = test::run_railval(fmt::format("contact delta-r {} -o '{}'",
+                                    profiles((dir_ / "none.dat").string(), rail), out));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("none.dat: no such file (expected a profile file)"), std::string::npos)
+      << r.output;
+  r = test::run_railval(
+      fmt::format("contact delta-r {} -o '{}'", profiles(dir_.string(), rail), out));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(dir_.string() + ": expected a profile file, got a directory"),
+            std::string::npos)
+      << r.output;
 }
 
 // A shift the rails cannot carry (the wheel off its rail) fails with a clear

@@ -244,5 +244,22 @@ TEST(ProfileIo, RefusesUnknownFileKind) {
   EXPECT_NE(m.find("give the kind explicitly"), std::string::npos) << m;
 }
 
+// A name that says no kind takes the role of the option or key naming it; a
+// missing file is "no such file" whatever its name; a byte-order mark before
+// the first point is not a field (it gave "got 3 fields").
+TEST(ProfileIo, RoleGivesTheKindOfAFileWhoseNameSaysNone) {
+  const std::string path = (std::filesystem::path(testing::TempDir()) / "wheel_A.txt").string();
+  std::ofstream(path) << "\xEF\xBB\xBF" << two_column_lines(12);
+  EXPECT_EQ(read_profile(path, ProfileKind::kWheel).kind(), ProfileKind::kWheel);
+  EXPECT_EQ(read_profile(path, ProfileKind::kRail).kind(), ProfileKind::kRail);
+  EXPECT_EQ(read_profile(shipped("SUIC519A.dat"), ProfileKind::kWheel).kind(), ProfileKind::kRail);
+  try {
+    read_profile(path + ".missing");
+    ADD_FAILURE() << "read a missing file";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ".missing: no such file (expected a profile file)");
+  }
+}
+
 }  // namespace
 }  // namespace railval::simulation::contact

@@ -269,10 +269,12 @@ Profile read_simpack_profile(const std::string& path) {
                  path, std::move(where));
 }
 
-Profile read_profile(const std::string& path) {
+Profile read_profile(const std::string& path, std::optional<ProfileKind> role) {
   const std::filesystem::path p(path);
   const std::string ext = p.extension().string();
   if (ext == ".prw" || ext == ".prr") return read_simpack_profile(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec)) throw_input_error({path}, "no such file (expected a profile file)");
   const std::string name = p.filename().string();
   if (!name.empty() && (name.front() == 'R' || name.front() == 'r')) {
     return read_two_column_profile(path, ProfileKind::kWheel);
@@ -280,9 +282,11 @@ Profile read_profile(const std::string& path) {
   if (!name.empty() && (name.front() == 'S' || name.front() == 's')) {
     return read_two_column_profile(path, ProfileKind::kRail);
   }
+  if (role) return read_two_column_profile(path, *role);
   throw_input_error({path},
                     "expected a .prw/.prr file or a name starting with R (wheel) or S "
-                    "(rail), got neither; give the kind explicitly");
+                    "(rail), got neither; give the kind explicitly (the option or key naming "
+                    "the file, e.g. --wheel-left or wheel_profile, gives it)");
 }
 
 }  // namespace railval::simulation::contact

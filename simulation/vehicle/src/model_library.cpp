@@ -623,8 +623,10 @@ VehicleType build_vehicle_type(const VehicleParameters& given, ContactTableCache
                                                  parsed.template_name, problem));
   }
   const WheelRailSetup& setup = parsed.setup;
-  const contact::Profile wheel = contact::read_profile(setup.wheel_profile.string());
-  const contact::Profile rail = contact::read_profile(setup.rail_profile.string());
+  const contact::Profile wheel =
+      contact::read_profile(setup.wheel_profile.string(), contact::ProfileKind::kWheel);
+  const contact::Profile rail =
+      contact::read_profile(setup.rail_profile.string(), contact::ProfileKind::kRail);
   if (wheel.kind() != contact::ProfileKind::kWheel) {
     throw_input_error({name, 0, "contact.wheel_profile"},
                       fmt::format("expected a wheel profile, got a rail profile ({})",

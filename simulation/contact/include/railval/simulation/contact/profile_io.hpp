@@ -3,6 +3,7 @@
 // declares (SIMPACK); the returned Profile is in m in the frame of
 // profile.hpp. Bad input throws railval::InputError naming file and line.
 
+#include <optional>
 #include <string>
 
 #include "railval/simulation/contact/profile.hpp"
@@ -26,9 +27,12 @@ Profile read_two_column_profile(const std::string& path, ProfileKind kind);
 // column (weight) is allowed and ignored.
 Profile read_simpack_profile(const std::string& path);
 
-// Picks the reader: .prw/.prr -> SIMPACK; otherwise two-column with the kind
-// from the file name's first letter (R = wheel, "Rad"; S = rail, "Schiene");
-// any other name is refused (use read_two_column_profile with a kind).
-Profile read_profile(const std::string& path);
+// Picks the reader: .prw/.prr -> SIMPACK (the header gives the kind);
+// otherwise two-column with the kind from the file name's first letter (R =
+// wheel, "Rad"; S = rail, "Schiene"). A two-column file whose name says
+// neither takes `role`, the kind of the option or key that names it
+// (--wheel-left, wheel_profile); without a role it is refused. A missing
+// file is refused as "no such file" whatever its name.
+Profile read_profile(const std::string& path, std::optional<ProfileKind> role = std::nullopt);
 
 }  // namespace railval::simulation::contact
