@@ -1,5 +1,6 @@
 #include "railval/cli_ranges.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -32,6 +33,16 @@ std::vector<double> split_numbers(std::string_view text, std::string_view option
   return values;
 }
 
+// Decimal places a number's text shows: "0.1" 1, "-8" 0, "2.5e-3" 4.
+int decimals_of(std::string_view text) {
+  const auto e = text.find_first_of("eE");
+  const std::string_view mantissa = text.substr(0, e);
+  const auto dot = mantissa.find('.');
+  int places = dot == std::string_view::npos ? 0 : static_cast<int>(mantissa.size() - dot - 1);
+  if (e != std::string_view::npos) places -= std::stoi(std::string(text.substr(e + 1)));
+  return std::max(places, 0);
+}
+
 }  // namespace
 
 Interval parse_interval(std::string_view text, std::string_view option) {
@@ -45,6 +56,10 @@ Interval parse_interval(std::string_view text, std::string_view option) {
 
 std::vector<double> parse_range(std::string_view text, std::string_view option) {
   const auto v = split_numbers(text, option, 3, "START:STEP:STOP");
+  const auto first_colon = text.find(':'), second_colon = text.find(':', first_colon + 1);
+  const int places =
+      std::max(decimals_of(text.substr(0, first_colon)),
+               decimals_of(text.substr(first_colon + 1, second_colon - first_colon - 1)));
   const double start = v[0], step = v[1], stop = v[2];
   if (!(step > 0.0) || start > stop) {
     throw_input_error({"command line", 0, option},
@@ -57,9 +72,13 @@ std::vector<double> parse_range(std::string_view text, std::string_view option) 
   }
   std::vector<double> grid;
   grid.reserve(static_cast<std::size_t>(count) + 1);
-  // Multiply rather than accumulate so the grid points carry no summed rounding.
+  // start + i step, not a sum (no accumulated rounding), then rounded to the
+  // decimals START and STEP are written with: -8 + 78 x 0.1 is -0.2, not
+  // -0.1999999999999993 (a point as written, the nearest double to it).
+  const double scale = std::pow(10.0, places);
   for (std::size_t i = 0; i <= static_cast<std::size_t>(count); ++i) {
-    grid.push_back(start + static_cast<double>(i) * step);
+    const double x = start + static_cast<double>(i) * step;
+    grid.push_back(places <= 15 ? std::round(x * scale) / scale + 0.0 : x);  // + 0.0: no -0
   }
   return grid;
 }

@@ -127,9 +127,6 @@ void run_conicity(const ConicityCommandOptions& cli) {
                       fmt::format("expected a finite margin >= 0 mm, got {}", cli.margin_mm));
   }
   std::vector<double> amplitudes_mm = parse_range(cli.amplitudes, "--amplitudes");
-  // Remove the grid's binary rounding (1 + 3 * 0.1 = 1.3000000000000003) so the
-  // output shows the amplitude asked for; 1e-9 mm is far below any use.
-  for (double& a : amplitudes_mm) a = std::round(a * 1e9) / 1e9;
   if (!(amplitudes_mm.front() > 0.0)) {
     throw_input_error({"command line", 0, "--amplitudes"},
                       fmt::format("expected amplitudes > 0 mm, got '{}'", cli.amplitudes));
