@@ -287,12 +287,26 @@ std::string AssessmentResult::format_table() const {
   auto number = [](const std::optional<double>& v) {
     return v && std::isfinite(*v) ? fmt::format("{:.4g}", *v) : std::string("-");
   };
-  std::string out = fmt::format("{:<8} {:<26} {:>10} {:>10} {:<9}{}\n", "item", "index", "value",
-                                "limit", "verdict", with_sections ? " section" : "");
-  for (const IndexRow& row : rows) {
-    out += fmt::format("{:<8} {:<26} {:>10} {:>10} {:<9}{}\n", row.item, row.index,
-                       number(std::optional<double>(row.value)), number(row.limit), row.verdict,
-                       with_sections ? " " + row.section : "");
+  std::string out =
+      fmt::format("{:<8} {:<26} {:>10} {:>10} {:<4} {:<9}{} {}\n", "item", "index", "value", "limit",
+                  "unit", "verdict", with_sections ? " section" : "", "note");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const IndexRow& row = rows[i];
+    // A Q/P above its limit that passes: the short-impulse rule, whose
+    // duration row (derailment_impulse) follows it.
+    std::string note;
+    const IndexRow* next = i + 1 < rows.size() ? &rows[i + 1] : nullptr;
+    if (row.verdict == "pass" && row.limit && row.value > *row.limit && next != nullptr &&
+        next->index == "derailment_impulse" && next->item == row.item) {
+      note = fmt::format("short impulse: above {:.4g} for {:.4g} s < {:.4g} s, within c/t = {:.4g}",
+                         *row.limit, next->value, next->limit.value_or(0.0),
+                         next->limit2.value_or(0.0));
+    } else if (row.index == "derailment_impulse") {
+      note = "duration of the exceedance (limit2 in the CSV: c/t)";
+    }
+    out += fmt::format("{:<8} {:<26} {:>10} {:>10} {:<4} {:<9}{} {}\n", row.item, row.index,
+                       number(std::optional<double>(row.value)), number(row.limit), row.unit,
+                       row.verdict, with_sections ? " " + row.section : "", note);
   }
   return out;
 }

@@ -171,5 +171,31 @@ TEST(AssessmentResult, TableListsRowsAndPassState) {
   EXPECT_TRUE(r.all_pass());
 }
 
+// A Q/P above its limit that passes says why (GB/T 5599-1985's short-impulse
+// rule, from the duration row after it), and every row shows its unit.
+TEST(AssessmentResult, TableShowsUnitsAndWhyAQpAboveItsLimitPasses) {
+  AssessmentResult r = small_result();
+  r.rows[0].value = 1.649;
+  IndexRow impulse;
+  impulse.item = "W1.L";
+  impulse.index = "derailment_impulse";
+  impulse.value = 0.02;
+  impulse.unit = "s";
+  impulse.limit = 0.05;
+  impulse.limit2 = 0.04 / 0.02;
+  impulse.verdict = "n/a";
+  r.rows.insert(r.rows.begin() + 1, impulse);
+  const std::string table = r.format_table();
+  EXPECT_NE(table.find(" unit "), std::string::npos) << table;
+  EXPECT_NE(table.find("1.649        1.2 -    pass"), std::string::npos) << table;
+  EXPECT_NE(table.find("short impulse: above 1.2 for 0.02 s < 0.05 s, within c/t = 2"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("0.02       0.05 s    n/a"), std::string::npos) << table;
+  // Below its limit: no note.
+  r.rows[0].value = 0.8;
+  EXPECT_EQ(r.format_table().find("short impulse"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace railval::assessment
