@@ -29,7 +29,6 @@ struct SimulateOptions {
   std::string library = (fs::path(RAILVAL_SOURCE_DIR) / "datasets" / "vehicles").string();
   std::string couplers = (fs::path(RAILVAL_SOURCE_DIR) / "datasets" / "couplers").string();
   unsigned threads = 0;
-  bool list_vehicles = false;
 };
 
 void list_vehicles(const SimulateOptions& cli) {
@@ -38,12 +37,6 @@ void list_vehicles(const SimulateOptions& cli) {
 }
 
 void run_simulate(const SimulateOptions& cli) {
-  if (cli.list_vehicles) {
-    list_vehicles(cli);
-    return;
-  }
-  if (cli.case_file.empty() || cli.output.empty())
-    throw CLI::ValidationError("simulate", "expected CASE.toml and -o OUT.h5|OUT.csv");
   const fs::path output(cli.output);
   acquisition::record_format_for(output);  // refuses an unknown extension before the run
   check_outputs({{"-o", output}}, {fs::path(cli.case_file)});
@@ -72,7 +65,8 @@ void run_simulate(const SimulateOptions& cli) {
                prepared.options().output_interval);
   const std::unique_ptr<acquisition::RecordWriter> writer =
       acquisition::create_record(output, prepared.header());
-  acquisition::Progress progress("simulate");
+  // Off a terminal (a log, a batch job): a start line and one per tenth.
+  acquisition::Progress progress("simulate", acquisition::Progress::terminal_or_log());
   const double duration = prepared.options().duration;
   const simulation::train::TrainRunSummary summary =
       simulation::run_case(prepared, *writer, [&](double t, double factor) {
@@ -99,13 +93,31 @@ void add_simulate_command(CLI::App& app) {
       "line and write the wheel-rail forces, carbody accelerations, body motions (and coupler "
       "forces) as a record that `railval assess` reads.\n"
       "Example: railval simulate datasets/cases/crh380b_class5_straight.toml -o out/crh380b.h5");
-  sub->add_option("case", cli->case_file, "simulation case (TOML, docs/formats.md)");
-  sub->add_option("-o,--output", cli->output, "output record (.h5, .hdf5 or .csv)");
+  sub->add_option("CASE.toml", cli->case_file, "simulation case (TOML, docs/formats.md)")
+      ->required();
+  sub->add_option("-o,--output", cli->output, "output record (.h5, .hdf5 or .csv)")->required();
   sub->add_option("--library", cli->library, "vehicle library folder")->capture_default_str();
   sub->add_option("--couplers", cli->couplers, "coupler library folder")->capture_default_str();
   sub->add_option("--threads", cli->threads, "threads stepping the vehicles (0: every core)")
       ->capture_default_str();
-  sub->add_flag("--list-vehicles", cli->list_vehicles, "list the library's vehicles and exit");
+  // Runs while the command line is parsed (after --library, before the
+  // check for CASE.toml and -o) and ends the command like --help does.
+  sub->add_flag_callback(
+      "--list-vehicles",
+      [cli] {
+        list_vehicles(*cli);
+        throw CLI::Success();
+      },
+      "list the vehicles of --library and exit");
+  sub->footer(
+      "The case names a library vehicle or a formation, the line, irregularities, speed and\n"
+      "step (docs/formats.md, \"Simulation case\"); its paths are relative to it. Progress goes\n"
+      "to stderr: a bar on a terminal, a few lines in a log.\n\n"
+      "Examples:\n"
+      "  railval simulate --list-vehicles\n"
+      "  railval simulate datasets/cases/crh380b_r600_deficiency.toml -o out/crh380b_r600.h5\n"
+      "  railval assess out/crh380b_r600.h5 --vehicle-class passenger --static-axle-load-kN 114.3 "
+      "\\\n      -o out/crh380b_r600_indices.csv\n");
   sub->callback([cli] { run_simulate(*cli); });
 }
 

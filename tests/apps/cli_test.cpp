@@ -24,14 +24,27 @@ class CliTest : public railval::test::ScratchDirTest {
   bool only_inputs_left(std::size_t inputs) const { return files_in_dir() == inputs; }
 };
 
+// Each help ends with its own example, not the program's typical session
+// (which subcommands without a footer of their own inherit).
 TEST_F(CliTest, EverySubcommandHasHelpWithAnExample) {
-  for (const char* sub : {"calibrate", "convert", "assess", "demo"}) {
+  for (const char* sub : {"calibrate", "convert", "assess", "demo", "simulate", "critical-speed",
+                          "contact", "contact delta-r", "contact conicity", "contact creep"}) {
     const auto r = run(fmt::format("{} --help", sub));
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.output.find("railval " + std::string(sub)), std::string::npos)
         << sub << " help lacks an example:\n"
         << r.output;
+    EXPECT_EQ(r.output.find("Typical session"), std::string::npos) << sub << ":\n" << r.output;
   }
+  // The case is required (the usage line shows it so), except for --list-vehicles.
+  auto r = run("simulate --help");
+  EXPECT_NE(r.output.find("simulate [OPTIONS] CASE.toml\n"), std::string::npos) << r.output;
+  r = run("simulate -o x.h5");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("CASE.toml is required"), std::string::npos) << r.output;
+  r = run("simulate --list-vehicles");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("reference-vehicle"), std::string::npos) << r.output;
 }
 
 TEST_F(CliTest, MissingInputIsRefusedNamingTheFile) {

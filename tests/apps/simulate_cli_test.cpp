@@ -53,6 +53,10 @@ TEST_F(SimulateCliTest, ShortRunIsAssessedLikeAFieldRecord) {
   const auto r =
       run_railval(fmt::format("simulate '{}' -o '{}'", case_file.string(), out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Off a terminal (here a pipe), a start line, progress lines and an end line.
+  EXPECT_NE(r.output.find("simulate: started\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("simulate:  50 %  "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("simulate: done in "), std::string::npos) << r.output;
   const railval::acquisition::Record record = railval::acquisition::read_record(out);
   ASSERT_EQ(record.rows(), 20001u);  // 0..20 s at 1 kHz
   // The wheel loads carry the weight on average (the reference vehicle's
