@@ -133,9 +133,18 @@ void run_creep(const CreepCommandOptions& cli) {
   std::vector<sc::CreepForces> forces;
   forces.reserve(table.rows());
   double max_utilisation = 0.0;  // |F| / (mu N) over loaded cases
+  std::vector<bool> refused(table.rows(), false);
+  std::size_t refusals = 0;
   for (std::size_t row = 0; row < table.rows(); ++row) {
     const CreepCase c = read_case(table, row);
     forces.push_back(sc::creep_forces(model, c.patch, c.creepages, c.polach, cli.grid));
+    // The saturating laws stay within mu N; the linear one overflows for
+    // creepages near 1e300: never a non-finite force, the row is left empty.
+    if (!std::isfinite(forces.back().fx) || !std::isfinite(forces.back().fy)) {
+      refused[row] = true;
+      ++refusals;
+      continue;
+    }
     const double limit = c.patch.friction * c.patch.normal_force;
     if (limit > 0.0) {
       max_utilisation =
@@ -158,6 +167,10 @@ void run_creep(const CreepCommandOptions& cli) {
       text += ',';
     }
     const sc::CreepForces& f = forces[row];
+    if (refused[row]) {
+      text += with_mz ? ",,\n" : ",\n";
+      continue;
+    }
     text += acquisition::format_double(1e-3 * f.fx + 0.0);  // + 0.0: -0 written as 0
     text += ',';
     text += acquisition::format_double(1e-3 * f.fy + 0.0);
@@ -169,8 +182,14 @@ void run_creep(const CreepCommandOptions& cli) {
   }
 
   acquisition::write_file_atomically(cli.output, text);
-  fmt::print("{} contact cases, creep law {}: largest |F|/(mu N) {:.4g}; wrote {}\n", table.rows(),
-             sc::creep_model_name(model), max_utilisation, cli.output);
+  fmt::print("{} contact cases, creep law {}: largest |F|/(mu N) {:.4g}", table.rows(),
+             sc::creep_model_name(model), max_utilisation);
+  if (refusals > 0) {
+    fmt::print("; {} refused, their forces left empty (not finite: the linear law does not "
+               "saturate, use she, polach or fastsim)",
+               refusals);
+  }
+  fmt::print("; wrote {}\n", cli.output);
 }
 
 }  // namespace

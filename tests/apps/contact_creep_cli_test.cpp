@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -101,6 +102,43 @@ TEST_F(ContactCreepCliTest, SaturatingLawsReachMuN) {
                                                             : fx0;  // others ignore the columns
     EXPECT_NEAR(fx1, expected1, 0.005 * std::abs(expected1)) << model;
   }
+}
+
+// Tests that a creepage of 1e308 gives finite forces at mu N with the
+// saturating laws, and that the linear law's non-finite forces are left
+// empty and counted in the summary line, never printed as inf or nan.
+TEST_F(ContactCreepCliTest, HugeCreepageSaturatesOrIsCountedAsRefused) {
+  const fs::path in = write("cases.csv", fmt::format("{}\n"
+                                                     "6,4,10,82,0.28,0.3,1e308,0,0\n"
+                                                     "6,4,10,82,0.28,0.3,0,-1e308,0\n"
+                                                     "6,4,10,82,0.28,0.3,0.001,0,0\n",
+                                                     kHeader));
+  for (const char* model : {"she", "polach", "fastsim"}) {
+    const fs::path out = dir_ / fmt::format("{}.csv", model);
+    const auto r = creep(in, model, out);
+    ASSERT_EQ(r.exit_code, 0) << model << r.output;
+    EXPECT_EQ(r.output.find("refused"), std::string::npos) << r.output;
+    const CsvTable t = CsvTable::read(out);
+    EXPECT_NEAR(t.number(0, t.require_column("Fx_kN")), -3.0, 0.005 * 3.0) << model;
+    EXPECT_NEAR(t.number(1, t.require_column("Fy_kN")), 3.0, 0.005 * 3.0) << model;
+  }
+  const fs::path out = dir_ / "kalker.csv";
+  const auto r = creep(in, "kalker", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 contact cases, creep law kalker: largest |F|/(mu N) "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("; 2 refused, their forces left empty (not finite"), std::string::npos)
+      << r.output;
+  const CsvTable t = CsvTable::read(out);
+  const std::size_t fx = t.require_column("Fx_kN");
+  EXPECT_FALSE(t.optional_number(0, fx).has_value());
+  EXPECT_FALSE(t.optional_number(1, fx).has_value());
+  EXPECT_TRUE(t.optional_number(2, fx).has_value());
+  std::ifstream text(out);
+  const std::string all((std::istreambuf_iterator<char>(text)), {});
+  EXPECT_EQ(all.find("inf"), std::string::npos) << all;
+  EXPECT_EQ(all.find("nan"), std::string::npos) << all;
 }
 
 // Tests that a bad case is refused with exit 2, a message naming the file,

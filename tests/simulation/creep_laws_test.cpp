@@ -195,6 +195,44 @@ TEST(CreepLaws, LargeCreepageSaturatesAtMuN) {
   }
 }
 
+// Tests that creepages up to the largest doubles (1e308, where the tractions
+// and Polach's eps overflow) still saturate at mu N along the same direction
+// as at 0.1, never 0 or NaN (FASTSIM gave Fx = 0 from 1e150 on). SHE and
+// Polach saturate exactly (rounding); FASTSIM's fully sliding patch carries
+// mu N (1 + 1/(2 nx^2)) on its default grid as at 0.1, so the same 0.5 %.
+TEST(CreepLaws, HugeCreepagesSaturateAtMuNNeverNonFinite) {
+  const double limit = kMu * kN;
+  for (const CreepPatch& p : kPatches) {
+    for (CreepModel m :
+         {CreepModel::kShenHedrickElkins, CreepModel::kPolach, CreepModel::kFastsim}) {
+      for (const double c : {1e3, 1e150, 1e300, 1e308, -1.7e308}) {
+        for (const Creepages s : {Creepages{.xi_x = c}, Creepages{.xi_y = c},
+                                  Creepages{.xi_x = -0.6 * c, .xi_y = 0.8 * c},
+                                  Creepages{.xi_x = c, .spin = c}}) {
+          SCOPED_TRACE(std::string(creep_model_name(m)) + " xi_x=" + std::to_string(s.xi_x) +
+                       " xi_y=" + std::to_string(s.xi_y) + " spin=" + std::to_string(s.spin));
+          const CreepForces f = creep_forces(m, p, s);
+          ASSERT_TRUE(std::isfinite(f.fx) && std::isfinite(f.fy)) << f.fx << " " << f.fy;
+          if (s.spin != 0.0) {
+            // Spin and creepage together: bounded by mu N, not zero.
+            EXPECT_LT(std::hypot(f.fx, f.fy), limit * 1.005);
+            EXPECT_GT(std::hypot(f.fx, f.fy), 0.5 * limit);
+            continue;
+          }
+          EXPECT_LT(relative(std::hypot(f.fx, f.fy), limit), 0.005);
+          const double x = s.xi_x / std::abs(c), y = s.xi_y / std::abs(c);  // no overflow
+          const double direction = m == CreepModel::kPolach
+                                       ? std::atan2(y, x)
+                                       : std::atan2(p.kalker.c22 * y, p.kalker.c11 * x);
+          // Modulo 2 pi: -0 and +0 lateral forces put pi on either side.
+          EXPECT_NEAR(std::remainder(std::atan2(-f.fy, -f.fx) - direction, 2 * std::numbers::pi),
+                      0.0, 1e-12);
+        }
+      }
+    }
+  }
+}
+
 // Tests SHE against its formula at u = 1.5: mu N (1.5 - 0.75 + 0.125) =
 // 0.875 mu N (rounding only), and that it is continuous at u = 3.
 TEST(ShenHedrickElkins, FollowsTheCubicAndMeetsMuNAtThree) {

@@ -2,6 +2,7 @@
 // dispatch (creep.hpp). Polach is in polach.cpp, FASTSIM in fastsim.cpp.
 #include "railval/simulation/contact/creep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -52,10 +53,23 @@ CreepForces kalker_linear_forces(const CreepPatch& patch, const Creepages& creep
 // keeping the direction. F = 0 (no creepage) gives 0 without dividing by it;
 // mu N = 0 (no load or no friction) gives 0: nothing can be transmitted.
 // The linear spin moment is not saturated by the method, so no Mz either.
+// Creepages whose linear force overflows (1e308) are far beyond u = 3: mu N
+// along the direction of the creepages scaled down by their largest.
 CreepForces shen_hedrick_elkins_forces(const CreepPatch& patch, const Creepages& creepages) {
   CreepForces f = kalker_linear_forces(patch, creepages);
   const double limit = patch.friction * patch.normal_force;  // mu N, N
-  const double linear = std::hypot(f.fx, f.fy);
+  double linear = std::hypot(f.fx, f.fy);
+  if (!std::isfinite(linear)) {
+    const double largest = std::max({std::abs(creepages.xi_x), std::abs(creepages.xi_y),
+                                     std::abs(creepages.spin)});
+    f = kalker_linear_forces(patch, {creepages.xi_x / largest, creepages.xi_y / largest,
+                                     creepages.spin / largest});
+    linear = std::hypot(f.fx, f.fy);
+    if (!(limit > 0.0) || linear == 0.0) return CreepForces{};
+    f.fx *= limit / linear;
+    f.fy *= limit / linear;
+    return f;
+  }
   if (!(limit > 0.0) || linear == 0.0) return CreepForces{};
   const double u = linear / limit;
   const double saturated = u < 3.0 ? limit * (u - u * u / 3.0 + u * u * u / 27.0) : limit;

@@ -36,8 +36,15 @@
 // Kalker's (one flexibility L3 cannot match C23 and C33 together, and Mz from
 // xi_y comes out with L2, not C23), there is no C33 table here to check it
 // against, and Kalker 1990: FASTSIM defines no saturated Mz. So has_mz = false.
+//
+// Huge creepages: once the rigid slip over one element exceeds the traction
+// bound by 1e20 the whole patch slides along the slip direction, and larger
+// creepages change nothing but overflow the tractions (1e308 gave Fx = 0 or
+// NaN). They are scaled down by a common factor to that level, which keeps
+// every slip direction, so the forces saturate at mu N (1 + 1/(2 nx^2)).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -72,6 +79,23 @@ CreepForces fastsim_forces(const CreepPatch& patch, const Creepages& creepages,
   const double bound0 = patch.friction * 2.0 * patch.normal_force / (std::numbers::pi * a * b);
   const double dtheta = std::numbers::pi / grid.ny;
 
+  // The steepest slope of the rigid slip (spin: times |x| <= a, |y| <= b) in
+  // units of the creepages' largest (finite whatever the creepages), and a
+  // slope at which one element of the longest strip (2a/nx) slides by 4e20
+  // times the largest bound.
+  Creepages c = creepages;
+  const double largest = std::max({std::abs(c.xi_x), std::abs(c.xi_y), std::abs(c.spin) * a});
+  if (largest > 0.0) {
+    const double unit_slope = std::max({std::abs(c.xi_x / largest) / l1,
+                                        std::abs(c.xi_y / largest) / l2,
+                                        std::abs(c.spin / largest) * std::max(a, b) / l3});
+    const double sliding_slope = 1e20 * bound0 * 2.0 * grid.nx / a;
+    if (largest > sliding_slope / unit_slope) {
+      const double scale = sliding_slope / unit_slope / largest;
+      c = {c.xi_x * scale, c.xi_y * scale, c.spin * scale};
+    }
+  }
+
   double fx = 0.0;
   double fy = 0.0;
   for (int j = 0; j < grid.ny; ++j) {
@@ -80,8 +104,8 @@ CreepForces fastsim_forces(const CreepPatch& patch, const Creepages& creepages,
     const double width = b * std::cos(theta) * dtheta;  // dy_j, m
     const double half = a * std::cos(theta);            // a(y_j), m
     const double dx = 2.0 * half / grid.nx;
-    const double slope_x = creepages.xi_x / l1 - creepages.spin * y / l3;  // dp_x/dx, Pa/m
-    const double slope_y0 = creepages.xi_y / l2;
+    const double slope_x = c.xi_x / l1 - c.spin * y / l3;  // dp_x/dx, Pa/m
+    const double slope_y0 = c.xi_y / l2;
     double px = 0.0;  // traction on the wheel, Pa
     double py = 0.0;
     double x_prev = half;  // leading edge
@@ -92,7 +116,7 @@ CreepForces fastsim_forces(const CreepPatch& patch, const Creepages& creepages,
       const double step = x_prev - x;
       const double x_mid = 0.5 * (x_prev + x);
       px -= slope_x * step;
-      py -= (slope_y0 + creepages.spin * x_mid / l3) * step;
+      py -= (slope_y0 + c.spin * x_mid / l3) * step;
       const double bound = bound0 * (half * half - x * x) / (a * a);
       const double magnitude2 = px * px + py * py;
       if (magnitude2 > bound * bound) {

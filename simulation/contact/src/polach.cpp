@@ -36,6 +36,10 @@
 // The 2005 factors k_A, k_S act on the translational part only; the spin term
 // is the 1999 one, with the slip-dependent mu. The slip velocity uses s_C
 // (= s without spin). Polach defines no spin moment: has_mz = false.
+//
+// Huge creepages saturate: x/(1 + x^2) and x/(1 + x^2)^2 are evaluated in 1/x
+// beyond x = 1e100 (where x^2 would overflow first), so they go to 0 rather
+// than inf/inf; with B = 0 the friction does not fall (no 0 x inf).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -44,6 +48,20 @@
 #include "railval/simulation/contact/creep.hpp"
 
 namespace railval::simulation::contact {
+namespace {
+
+constexpr double kHuge = 1e100;  // x^2, x^4 still finite below
+
+// x / (1 + x^2) for x >= 0; beyond kHuge 1/x (0, not NaN, at inf).
+double over_one_plus_square(double x) { return x <= kHuge ? x / (1.0 + x * x) : 1.0 / x; }
+
+// force s / sc, in that order (the usual rounding) unless force s overflows.
+double along(double force, double s, double sc) {
+  const double product = force * s;
+  return std::isfinite(product) ? product / sc : force * (s / sc);
+}
+
+}  // namespace
 
 std::string PolachParameters::validate() const {
   if (!(k_a > 0.0 && k_a <= 1.0)) return fmt::format("expected 0 < k_a <= 1, got {}", k_a);
@@ -77,8 +95,9 @@ CreepForces polach_forces(const CreepPatch& patch, const Creepages& creepages,
 
   const double w = parameters.rolling_speed * sc;  // slip velocity, m/s
   const double a_ratio = parameters.friction_ratio_a;
-  const double mu =
-      patch.friction * ((1.0 - a_ratio) * std::exp(-parameters.friction_decay_b * w) + a_ratio);
+  const double decay =
+      parameters.friction_decay_b > 0.0 ? std::exp(-parameters.friction_decay_b * w) : 1.0;
+  const double mu = patch.friction * ((1.0 - a_ratio) * decay + a_ratio);
   const double limit = q * mu;  // Q mu, N
   if (!(limit > 0.0)) return f;
 
@@ -89,9 +108,9 @@ CreepForces polach_forces(const CreepPatch& patch, const Creepages& creepages,
     const double eps = std::numbers::pi / 4.0 * g * a * b * cjj * sc / limit;
     const double ka_eps = parameters.k_a * eps;
     const double force = 2.0 * limit / std::numbers::pi *
-                         (ka_eps / (1.0 + ka_eps * ka_eps) + std::atan(parameters.k_s * eps));
-    f.fx = -force * sx / sc;
-    f.fy = -force * sy / sc;
+                         (over_one_plus_square(ka_eps) + std::atan(parameters.k_s * eps));
+    f.fx = -along(force, sx, sc);
+    f.fy = -along(force, sy, sc);
   }
 
   // Lateral force from spin.
@@ -99,8 +118,11 @@ CreepForces polach_forces(const CreepPatch& patch, const Creepages& creepages,
     const double shape = 1.0 + 6.3 * (1.0 - std::exp(-a / b));
     const double eps_m =
         8.0 / 3.0 * g * b * std::sqrt(a * b) * patch.kalker.c23 * sc / (limit * shape);
-    const double one_plus = 1.0 + eps_m * eps_m;
-    const double k_m = -2.0 / 3.0 * std::abs(eps_m) / (one_plus * one_plus);
+    const double e = std::abs(eps_m);
+    const double one_plus = 1.0 + e * e;
+    // e / (1 + e^2)^2; beyond kHuge 1/e^3 (0 at inf).
+    const double k_m =
+        e <= kHuge ? -2.0 / 3.0 * e / (one_plus * one_plus) : -2.0 / 3.0 / (e * e * e);
     // Polach's F_yS = -(9/16) a Q mu K_M shape psi / s_C, negated (on the wheel).
     f.fy += 9.0 / 16.0 * a * limit * k_m * shape * psi / sc;
   }
