@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <numeric>
+#include <regex>
 #include <string>
 
 #include "cli_test_support.hpp"
@@ -55,7 +56,10 @@ TEST_F(SimulateCliTest, ShortRunIsAssessedLikeAFieldRecord) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Off a terminal (here a pipe), a start line, progress lines and an end line.
   EXPECT_NE(r.output.find("simulate: started\n"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("simulate:  50 %  "), std::string::npos) << r.output;
+  // (the run reports every few simulated seconds: a line per tenth reached)
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("\nsimulate: +[1-9]0 %  [0-9.]+ s of 20 s "
+                                                     "simulated, [0-9.]+x real time")))
+      << r.output;
   EXPECT_NE(r.output.find("simulate: done in "), std::string::npos) << r.output;
   const railval::acquisition::Record record = railval::acquisition::read_record(out);
   ASSERT_EQ(record.rows(), 20001u);  // 0..20 s at 1 kHz
