@@ -62,6 +62,16 @@ std::string checked_inverse(const WheelCalibration& m, double max_condition,
     condition = std::numeric_limits<double>::infinity();
     return fmt::format("singular: scaled determinant {:.3g} (bridge rows dependent)", det);
   }
+  // Both bridges respond more to the other load than to their own (both
+  // cross-talks above 100 %; a usable wheelset has a few %): the eps_P and
+  // eps_Q readings are swapped, which makes each cross-talk the inverse of
+  // the true other one. The condition number cannot see it ([1 8; 8 1]: 1.3).
+  if (std::abs(scaled(0, 1)) > 1.0 && std::abs(scaled(1, 0)) > 1.0) {
+    return fmt::format(
+        "cross-talk Epq*Q_fs/(Kp*P_fs) {:.3g} % and Eqp*P_fs/(Kq*Q_fs) {:.3g} %: each bridge "
+        "responds more to the other load than to its own (bridges swapped?)",
+        100.0 * scaled(0, 1), 100.0 * scaled(1, 0));
+  }
   const Eigen::JacobiSVD<Eigen::Matrix2d> svd(scaled);
   const auto sv = svd.singularValues();
   condition = sv(1) > 0.0 ? sv(0) / sv(1) : std::numeric_limits<double>::infinity();

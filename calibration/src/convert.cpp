@@ -325,6 +325,13 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
     }
   }
   progress.finish();
+  // A header without rows is a valid empty record, but no conversion: an
+  // empty force file would pass for a result (the writer removes its
+  // temporary file).
+  if (summary.rows == 0) {
+    throw_input_error({file, 0, acq::kTimeChannel},
+                      "expected at least one row of samples to convert, got a header and no rows");
+  }
   writer->commit();
   return summary;
 }

@@ -134,6 +134,13 @@ std::string fit_one(const std::vector<const LoadStep*>& steps, const FitOptions&
   }
   m.fit.max_error_P_pct_fs = 100.0 * err_p / p_fs;
   m.fit.max_error_Q_pct_fs = 100.0 * err_q / q_fs;
+  // A figure that is not finite is no calibration (convert would refuse it).
+  if (!std::isfinite(m.fit.max_error_P_pct_fs) || !std::isfinite(m.fit.max_error_Q_pct_fs) ||
+      !std::isfinite(m.fit.rms_eps_P) || !std::isfinite(m.fit.rms_eps_Q)) {
+    return fmt::format(
+        "fit figures not finite (max error P {} Q {} %FS): loads or strains out of range",
+        m.fit.max_error_P_pct_fs, m.fit.max_error_Q_pct_fs);
+  }
   return {};
 }
 

@@ -1,6 +1,10 @@
 #include "railval/calibration/load_steps.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
+#include <cmath>
+#include <utility>
 #include <map>
 #include <tuple>
 
@@ -52,6 +56,17 @@ std::vector<LoadStep> steps_from_table(const acquisition::CsvTable& table) {
     s.side = wheel[0];
     s.P_kN = table.number(r, c_P);
     s.Q_kN = table.number(r, c_Q);
+    // A calibration rig loads a wheel with tens to hundreds of kN; beyond
+    // kMaxLoadStep_kN the figure is a typo or a unit (N for kN), and its
+    // fit would be nonsense (P = 1e308 kN gave an infinite error and Kp ~ 0).
+    for (const auto& [value, column] : {std::pair{s.P_kN, "P_kN"}, std::pair{s.Q_kN, "Q_kN"}}) {
+      if (!(std::abs(value) <= kMaxLoadStep_kN)) {
+        throw_input_error({file, s.line, column},
+                          fmt::format("expected a load within +-{:g} kN (a wheel on a "
+                                      "calibration rig), got {} kN",
+                                      kMaxLoadStep_kN, value));
+      }
+    }
     s.eps_P = table.number(r, c_eP);
     s.eps_Q = table.number(r, c_eQ);
     if (c_angle) s.angle_deg = table.optional_number(r, *c_angle);

@@ -254,6 +254,21 @@ TEST(ConvertRecord, RefusesZeroIntervalWithoutSamples) {
                  {"strain.csv", "time_s", "expected samples", "[10, 11]"});
 }
 
+// Tests that a record with a header and no rows is refused, not converted
+// into an empty force file that would pass for a result.
+TEST(ConvertRecord, RefusesARecordWithoutRows) {
+  const auto dir = testing::test_dir();
+  acq::Record record = make_record(kTwoWheels, 1.0);
+  for (auto& column : record.columns) column.clear();
+  for (const char* name : {"strain.csv", "strain.h5"}) {
+    SCOPED_TRACE(name);
+    acq::write_record(dir / name, record);
+    expect_refused(dir / name, calibrate(kTwoWheels), {},
+                   {name, "time_s", "expected at least one row of samples", "no rows"});
+    std::filesystem::remove(dir / name);
+  }
+}
+
 // Tests that group channels W1.L.eps_P.g2 use the g2 matrix and give W1.L.P_kN.g2.
 TEST(ConvertRecord, GroupChannelsUseTheirGroupMatrix) {
   const auto dir = testing::test_dir();

@@ -192,6 +192,35 @@ TEST(FitCalibration, RefusesIllConditionedMatrix) {
   EXPECT_GT(s.matrices.at(0).fit.condition, 10.0);
 }
 
+// Tests that eps_P and eps_Q swapped for one wheel (each bridge then
+// responds more to the other load: cross-talks 1/c of the true ones, here
+// ~1400 % and ~3400 %) is refused saying so, though its condition number is
+// fine, while the other wheel's matrix is still named as fitted.
+TEST(FitCalibration, RefusesSwappedBridges) {
+  auto steps = grid_steps(kLin2016, 1, 'L');
+  for (LoadStep s : grid_steps(kLin2016, 1, 'R')) {
+    std::swap(s.eps_P, s.eps_Q);
+    steps.push_back(s);
+  }
+  const FitSummary s = fit(steps);
+  EXPECT_FALSE(s.ok);
+  EXPECT_TRUE(contains(s.message, "W1.R: cross-talk")) << s.message;
+  EXPECT_TRUE(contains(s.message, "(bridges swapped?)")) << s.message;
+  EXPECT_FALSE(contains(s.message, "W1.L")) << s.message;
+}
+
+// Tests that a fit whose figures cannot be finite (a step of 1e308 kN, had it
+// passed the reader's range: the error overflows and Kp ~ 0) is refused,
+// never written with max_error_P = inf.
+TEST(FitCalibration, RefusesNonFiniteFitFigures) {
+  auto steps = grid_steps(kLin2016, 1, 'L');
+  steps.back().P_kN = 1e308;
+  const FitSummary s = fit(steps);
+  EXPECT_FALSE(s.ok);
+  EXPECT_TRUE(contains(s.message, "W1.L")) << s.message;
+  EXPECT_TRUE(contains(s.message, "not finite")) << s.message;
+}
+
 // Tests that each bridge group and wheel angle gets its own matrix.
 TEST(FitCalibration, FitsOneMatrixPerGroupAndAngle) {
   auto steps = grid_steps(kLin2016, 1, 'L', 0.0, 1, "g1");

@@ -71,6 +71,11 @@ TEST(LoadSteps, RefusesBadFieldsNamingFileLineAndColumn) {
   expect_refused(h + "W1,L,1,2,3\n", {"steps.csv", "row 2"});  // ragged
   expect_refused("wheelset,wheel,P_kN,Q_kN,eps_P\nW1,L,1,2,3\n", {"steps.csv", "eps_Q"});
   expect_refused(h, {"steps.csv", "expected load steps"});
+  // Beyond 10 MN: a typo or N for kN, not a calibration load.
+  expect_refused(h + "W1,L,1e308,2,3,4\n",
+                 {"steps.csv: row 2, channel 'P_kN': expected a load within +-10000 kN"});
+  expect_refused(h + "W1,L,1,-20000,3,4\n", {"row 2", "Q_kN", "got -20000 kN"});
+  EXPECT_NO_THROW(parse_load_steps(h + "W1,L,10000,-10000,3,4\n", "steps.csv"));
 }
 
 // Tests that bad bridge groups and mixed angle use are refused.

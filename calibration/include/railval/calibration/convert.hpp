@@ -59,7 +59,7 @@ struct ConvertSummary {
 // calibration, eps_P without eps_Q or the reverse, a missing W<n>.angle_deg
 // for angle-dependent matrices, record strain unit != calibration strain
 // unit, an output force channel already in the record, no strain channels
-// at all, a zero_from_s interval with no samples; plus every read error of
+// at all, a zero_from_s interval with no samples, a record without rows; plus every read error of
 // the record. The output is written to a temporary file and renamed at the
 // end, so nothing is left on failure.
 ConvertSummary convert_record(const std::filesystem::path& in, const Calibration& calibration,

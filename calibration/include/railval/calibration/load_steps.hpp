@@ -32,10 +32,13 @@ struct LoadStep {
   std::int64_t line = 0;            // 1-based line in the CSV (for messages)
 };
 
+// Largest |P_kN|, |Q_kN| of a load step: 10 MN, far above any wheel load.
+inline constexpr double kMaxLoadStep_kN = 1e4;
+
 // Reads and checks the load-step CSV. Throws InputError naming file, line and
 // column for a missing column, a bad wheelset/wheel/group field, an empty,
-// non-numeric or non-finite number, or a (wheel, group) whose rows mix steps
-// with and without angle_deg.
+// non-numeric or non-finite number, a load beyond kMaxLoadStep_kN, or a
+// (wheel, group) whose rows mix steps with and without angle_deg.
 std::vector<LoadStep> read_load_steps(const std::filesystem::path& csv);
 // Same from memory; `name` is the file name used in messages.
 std::vector<LoadStep> parse_load_steps(std::string_view text, const std::string& name);
