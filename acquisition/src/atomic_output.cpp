@@ -7,15 +7,14 @@
 
 #include <array>
 #include <atomic>
-#include <csignal>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
 #include "railval/acquisition/input_error.hpp"
-
 
 namespace railval::acquisition {
 namespace {
@@ -126,8 +125,8 @@ void check_output_path(const std::filesystem::path& output, std::string_view opt
     folder = folder.parent_path();
   if (!fs::exists(folder, ec)) folder = ".";
   if (!fs::is_directory(folder, ec)) {
-    throw_input_error({name}, fmt::format("expected a folder at '{}', got a file",
-                                          folder.string()));
+    throw_input_error({name},
+                      fmt::format("expected a folder at '{}', got a file", folder.string()));
   }
   const fs::path probe = folder / (".railval-probe" + std::to_string(::getpid()));
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);

@@ -108,9 +108,10 @@ void refuse_overwriting_inputs(const fs::path& output, std::initializer_list<fs:
   for (const fs::path& input : inputs) {
     if (input.empty()) continue;
     struct stat in {};
-    const bool same = exists && ::stat(input.c_str(), &in) == 0
-                          ? in.st_dev == out.st_dev && in.st_ino == out.st_ino
-                          : !normal_output.empty() && normal_output == fs::weakly_canonical(input, ec);
+    const bool same =
+        exists && ::stat(input.c_str(), &in) == 0
+            ? in.st_dev == out.st_dev && in.st_ino == out.st_ino
+            : !normal_output.empty() && normal_output == fs::weakly_canonical(input, ec);
     if (same) refuse(input);
   }
   if (!exists) return;  // every noted input exists: it was read

@@ -44,8 +44,9 @@ void run_assess(const AssessCommandOptions& cli) {
   const std::filesystem::path settings = assessment::settings_path_for(output);
   const std::filesystem::path by_vehicle(cli.by_vehicle);
   // Before reading a long record: never write over an input, nor one output over another.
-  check_outputs({{"-o", output}, {"-o (settings beside it)", settings}, {"--by-vehicle", by_vehicle}},
-                {cli.forces, cli.sections, cli.profile_file});
+  check_outputs(
+      {{"-o", output}, {"-o (settings beside it)", settings}, {"--by-vehicle", by_vehicle}},
+      {cli.forces, cli.sections, cli.profile_file});
   const assessment::AssessmentResult result = assessment::assess_file(cli.forces, options);
   if (by_vehicle.empty()) {
     assessment::write_indices(result, output);

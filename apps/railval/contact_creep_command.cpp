@@ -185,9 +185,10 @@ void run_creep(const CreepCommandOptions& cli) {
   fmt::print("{} contact cases, creep law {}: largest |F|/(mu N) {:.4g}", table.rows(),
              sc::creep_model_name(model), max_utilisation);
   if (refusals > 0) {
-    fmt::print("; {} refused, their forces left empty (not finite: the linear law does not "
-               "saturate, use she, polach or fastsim)",
-               refusals);
+    fmt::print(
+        "; {} refused, their forces left empty (not finite: the linear law does not "
+        "saturate, use she, polach or fastsim)",
+        refusals);
   }
   fmt::print("; wrote {}\n", cli.output);
 }

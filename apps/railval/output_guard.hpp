@@ -14,8 +14,8 @@
 namespace railval::app {
 
 struct OutputPath {
-  std::string_view option;      // "-o", "--by-vehicle", ...
-  std::filesystem::path path;   // empty: not asked for, skipped
+  std::string_view option;     // "-o", "--by-vehicle", ...
+  std::filesystem::path path;  // empty: not asked for, skipped
 };
 
 void check_outputs(std::initializer_list<OutputPath> outputs,

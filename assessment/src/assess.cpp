@@ -288,8 +288,8 @@ std::string AssessmentResult::format_table() const {
     return v && std::isfinite(*v) ? fmt::format("{:.4g}", *v) : std::string("-");
   };
   std::string out =
-      fmt::format("{:<8} {:<26} {:>10} {:>10} {:<4} {:<9}{} {}\n", "item", "index", "value", "limit",
-                  "unit", "verdict", with_sections ? " section" : "", "note");
+      fmt::format("{:<8} {:<26} {:>10} {:>10} {:<4} {:<9}{} {}\n", "item", "index", "value",
+                  "limit", "unit", "verdict", with_sections ? " section" : "", "note");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const IndexRow& row = rows[i];
     // A Q/P above its limit that passes: the short-impulse rule, whose

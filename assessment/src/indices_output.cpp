@@ -9,8 +9,8 @@
 #include <stdexcept>
 
 #include "railval/acquisition/atomic_output.hpp"
-#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/number_format.hpp"
 #include "railval/assessment/assess.hpp"
 

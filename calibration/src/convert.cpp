@@ -10,9 +10,9 @@
 #include <tuple>
 
 #include "railval/acquisition/atomic_output.hpp"
-#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/progress.hpp"
 #include "railval/acquisition/record_io.hpp"
 

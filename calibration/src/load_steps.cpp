@@ -4,9 +4,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <utility>
 #include <map>
 #include <tuple>
+#include <utility>
 
 #include "railval/acquisition/csv_table.hpp"
 #include "railval/acquisition/input_error.hpp"

@@ -56,7 +56,9 @@ TEST_F(InputFilesTest, MissingFileAndDirectoryAreNamedAsSuch) {
 TEST_F(InputFilesTest, ByteOrderMarkIsDropped) {
   EXPECT_EQ(read_input_text(write("bom.txt", "\xEF\xBB\xBFy z\n"), "file"), "y z\n");
   EXPECT_EQ(read_input_text(write("plain.txt", "y z\n"), "file"), "y z\n");
-  const CsvTable table = CsvTable::read(write("bom.csv", "\xEF\xBB\xBF" "a,b\n1,2\n"));
+  const CsvTable table = CsvTable::read(write("bom.csv",
+                                              "\xEF\xBB\xBF"
+                                              "a,b\n1,2\n"));
   EXPECT_TRUE(table.find_column("a").has_value());
 }
 
@@ -67,8 +69,8 @@ TEST_F(InputFilesTest, OutputOverAnyNotedInputIsRefusedByIdentity) {
   (void)CsvTable::read(read);
   fs::create_symlink(read, dir_ / "symlink.csv");
   fs::create_hard_link(read, dir_ / "hardlink.csv");
-  for (const fs::path& output :
-       {read, dir_ / "symlink.csv", dir_ / "hardlink.csv", dir_ / ".." / dir_.filename() / "read.csv"}) {
+  for (const fs::path& output : {read, dir_ / "symlink.csv", dir_ / "hardlink.csv",
+                                 dir_ / ".." / dir_.filename() / "read.csv"}) {
     const std::string m = message([&] { refuse_overwriting_inputs(output, {}, "-o"); });
     EXPECT_EQ(m, "-o " + output.string() + ": expected an output other than the input '" +
                      read.string() + "' (inputs are never overwritten)");
@@ -78,8 +80,9 @@ TEST_F(InputFilesTest, OutputOverAnyNotedInputIsRefusedByIdentity) {
   // Named inputs not read yet: by identity when they exist, else by path.
   EXPECT_NE(message([&] { refuse_overwriting_inputs(unread, {dir_ / "." / "unread.csv"}); }),
             "no error");
-  EXPECT_NE(message([&] { refuse_overwriting_inputs(dir_ / "a" / ".." / "x.csv", {dir_ / "x.csv"}); }),
-            "no error");
+  EXPECT_NE(
+      message([&] { refuse_overwriting_inputs(dir_ / "a" / ".." / "x.csv", {dir_ / "x.csv"}); }),
+      "no error");
 }
 
 }  // namespace

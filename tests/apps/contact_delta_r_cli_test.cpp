@@ -98,18 +98,19 @@ TEST_F(ContactDeltaRCliTest, ProfileKindMissingFilesDirectoriesAndByteOrderMarks
   const std::string s_wheel = copy_as("RUIC519A.dat", "S1002_like.dat", false);
   const std::string rail = copy_as("SUIC519A.dat", "uic_rail.txt", true);
   const auto profiles = [&](const std::string& w, const std::string& r) {
-    return fmt::format("--wheel-left '{0}' --wheel-right '{0}' --rail-left '{1}' "
-                       "--rail-right '{1}' --rail-inclination 0 --y-mm -2:1:2",
-                       w, r);
+    return fmt::format(
+        "--wheel-left '{0}' --wheel-right '{0}' --rail-left '{1}' "
+        "--rail-right '{1}' --rail-inclination 0 --y-mm -2:1:2",
+        w, r);
   };
   const std::string out = (dir_ / "out" / "dr.csv").string();
   test::RunResult r =
       test::run_railval(fmt::format("contact delta-r {} -o '{}'", profiles(wheel, rail), out));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const std::string reference = (dir_ / "out" / "reference.csv").string();
-  r = test::run_railval(fmt::format(
-      "contact delta-r {} -o '{}'",
-      profiles(kProfiles + "/RUIC519A.dat", kProfiles + "/SUIC519A.dat"), reference));
+  r = test::run_railval(
+      fmt::format("contact delta-r {} -o '{}'",
+                  profiles(kProfiles + "/RUIC519A.dat", kProfiles + "/SUIC519A.dat"), reference));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // The same geometry as the shipped files give: the BOM changed nothing.
   EXPECT_EQ(acquisition::CsvTable::read(out).rows(), 5u);
@@ -126,8 +127,8 @@ TEST_F(ContactDeltaRCliTest, ProfileKindMissingFilesDirectoriesAndByteOrderMarks
                                     profiles(s_wheel, rail), out));
   EXPECT_EQ(r.exit_code, 0) << r.output;
 
-  r = test::run_railval(fmt::format("contact delta-r {} -o '{}'",
-                                    profiles((dir_ / "none.dat").string(), rail), out));
+  r = test::run_railval(
+      fmt::format("contact delta-r {} -o '{}'", profiles((dir_ / "none.dat").string(), rail), out));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("none.dat: no such file (expected a profile file)"), std::string::npos)
       << r.output;

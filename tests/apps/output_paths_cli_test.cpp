@@ -49,8 +49,8 @@ class OutputPathsCliTest : public railval::test::ScratchDirTest {
     fs::create_directories(cal_.parent_path());
     write("inputs/cases.csv",
           "a_mm,b_mm,N_kN,G_GPa,nu,mu,xi_x,xi_y,phi_per_m\n6,4,60,82,0.28,0.3,0.001,0,0\n");
-    const RunResult r = run_railval(fmt::format(
-        "calibrate '{}/calibration_steps.csv' -o '{}'", RAILVAL_SAMPLE_DIR, cal_.string()));
+    const RunResult r = run_railval(fmt::format("calibrate '{}/calibration_steps.csv' -o '{}'",
+                                                RAILVAL_SAMPLE_DIR, cal_.string()));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   static std::string with_output(std::string command, const fs::path& out) {

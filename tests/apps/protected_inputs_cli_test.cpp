@@ -123,8 +123,8 @@ TEST_F(ProtectedInputsCliTest, SimulateRefusesEveryFileOfTheCaseAsItsOutput) {
                                 ? dir_ / "profiles" / ".." / "track.csv"
                                 : hard_link(inputs[k].input, fmt::format("link{}.csv", k));
     const RunResult r =
-        run_railval(fmt::format("simulate '{}' --library '{}' -o '{}'", inputs[k].case_file.string(),
-                                library.string(), output.string()));
+        run_railval(fmt::format("simulate '{}' --library '{}' -o '{}'",
+                                inputs[k].case_file.string(), library.string(), output.string()));
     expect_refused(r, "-o", inputs[k].input);
     before.expect_unchanged();
   }
@@ -133,8 +133,8 @@ TEST_F(ProtectedInputsCliTest, SimulateRefusesEveryFileOfTheCaseAsItsOutput) {
 TEST_F(ProtectedInputsCliTest, CriticalSpeedRefusesTheVariantsBaseAndItsProfiles) {
   make_library();
   const fs::path variant = dir_ / "vehicles" / "variant.toml";
-  for (const fs::path& input : {dir_ / "vehicles" / "base.toml", variant,
-                                dir_ / "profiles" / "MBench_UIC60_v3.prr"}) {
+  for (const fs::path& input :
+       {dir_ / "vehicles" / "base.toml", variant, dir_ / "profiles" / "MBench_UIC60_v3.prr"}) {
     SCOPED_TRACE(input.string());
     const Snapshot before(input);
     const fs::path other_spelling = dir_ / "contact" / ".." / input.lexically_relative(dir_);
@@ -205,8 +205,8 @@ TEST_F(ProtectedInputsCliTest, ContactCommandsRefuseTheirInputsUnderLinks) {
             "a_mm,b_mm,N_kN,G_GPa,nu,mu,xi_x,xi_y,phi_per_m\n6,4,60,82,0.28,0.3,0.001,0,0\n");
   fs::create_symlink(cases, dir_ / "cases_link.csv");
   const Snapshot cases_before(cases);
-  RunResult r = run_railval(fmt::format("contact creep '{}' --model kalker -o '{}'",
-                                        cases.string(), (dir_ / "cases_link.csv").string()));
+  RunResult r = run_railval(fmt::format("contact creep '{}' --model kalker -o '{}'", cases.string(),
+                                        (dir_ / "cases_link.csv").string()));
   expect_refused(r, "-o", cases);
   cases_before.expect_unchanged();
 
@@ -215,12 +215,11 @@ TEST_F(ProtectedInputsCliTest, ContactCommandsRefuseTheirInputsUnderLinks) {
   const fs::path rail = fs::path(RAILVAL_PROFILES_DIR) / "SUIC519A.dat";
   const Snapshot wheel_before(wheel);
   fs::create_hard_link(wheel, dir_ / "dr.csv");
-  const std::string profiles =
-      fmt::format("--wheel-left '{0}' --wheel-right '{0}' --rail-left '{1}' --rail-right '{1}' "
-                  "--rail-inclination 0",
-                  wheel.string(), rail.string());
-  r = run_railval(
-      fmt::format("contact delta-r {} -o '{}'", profiles, (dir_ / "dr.csv").string()));
+  const std::string profiles = fmt::format(
+      "--wheel-left '{0}' --wheel-right '{0}' --rail-left '{1}' --rail-right '{1}' "
+      "--rail-inclination 0",
+      wheel.string(), rail.string());
+  r = run_railval(fmt::format("contact delta-r {} -o '{}'", profiles, (dir_ / "dr.csv").string()));
   expect_refused(r, "-o", wheel);
   r = run_railval(fmt::format("contact conicity {} --amplitudes 1:1:3 -o '{}'", profiles,
                               (dir_ / "dr.csv").string()));

@@ -206,9 +206,9 @@ TEST(CreepLaws, HugeCreepagesSaturateAtMuNNeverNonFinite) {
     for (CreepModel m :
          {CreepModel::kShenHedrickElkins, CreepModel::kPolach, CreepModel::kFastsim}) {
       for (const double c : {1e3, 1e150, 1e300, 1e308, -1.7e308}) {
-        for (const Creepages s : {Creepages{.xi_x = c}, Creepages{.xi_y = c},
-                                  Creepages{.xi_x = -0.6 * c, .xi_y = 0.8 * c},
-                                  Creepages{.xi_x = c, .spin = c}}) {
+        for (const Creepages s :
+             {Creepages{.xi_x = c}, Creepages{.xi_y = c},
+              Creepages{.xi_x = -0.6 * c, .xi_y = 0.8 * c}, Creepages{.xi_x = c, .spin = c}}) {
           SCOPED_TRACE(std::string(creep_model_name(m)) + " xi_x=" + std::to_string(s.xi_x) +
                        " xi_y=" + std::to_string(s.xi_y) + " spin=" + std::to_string(s.spin));
           const CreepForces f = creep_forces(m, p, s);

@@ -60,10 +60,10 @@ CreepForces shen_hedrick_elkins_forces(const CreepPatch& patch, const Creepages&
   const double limit = patch.friction * patch.normal_force;  // mu N, N
   double linear = std::hypot(f.fx, f.fy);
   if (!std::isfinite(linear)) {
-    const double largest = std::max({std::abs(creepages.xi_x), std::abs(creepages.xi_y),
-                                     std::abs(creepages.spin)});
-    f = kalker_linear_forces(patch, {creepages.xi_x / largest, creepages.xi_y / largest,
-                                     creepages.spin / largest});
+    const double largest =
+        std::max({std::abs(creepages.xi_x), std::abs(creepages.xi_y), std::abs(creepages.spin)});
+    f = kalker_linear_forces(
+        patch, {creepages.xi_x / largest, creepages.xi_y / largest, creepages.spin / largest});
     linear = std::hypot(f.fx, f.fy);
     if (!(limit > 0.0) || linear == 0.0) return CreepForces{};
     f.fx *= limit / linear;

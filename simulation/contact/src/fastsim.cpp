@@ -86,9 +86,9 @@ CreepForces fastsim_forces(const CreepPatch& patch, const Creepages& creepages,
   Creepages c = creepages;
   const double largest = std::max({std::abs(c.xi_x), std::abs(c.xi_y), std::abs(c.spin) * a});
   if (largest > 0.0) {
-    const double unit_slope = std::max({std::abs(c.xi_x / largest) / l1,
-                                        std::abs(c.xi_y / largest) / l2,
-                                        std::abs(c.spin / largest) * std::max(a, b) / l3});
+    const double unit_slope =
+        std::max({std::abs(c.xi_x / largest) / l1, std::abs(c.xi_y / largest) / l2,
+                  std::abs(c.spin / largest) * std::max(a, b) / l3});
     const double sliding_slope = 1e20 * bound0 * 2.0 * grid.nx / a;
     if (largest > sliding_slope / unit_slope) {
       const double scale = sliding_slope / unit_slope / largest;

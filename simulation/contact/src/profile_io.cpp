@@ -274,7 +274,8 @@ Profile read_profile(const std::string& path, std::optional<ProfileKind> role) {
   const std::string ext = p.extension().string();
   if (ext == ".prw" || ext == ".prr") return read_simpack_profile(path);
   std::error_code ec;
-  if (!std::filesystem::exists(p, ec)) throw_input_error({path}, "no such file (expected a profile file)");
+  if (!std::filesystem::exists(p, ec))
+    throw_input_error({path}, "no such file (expected a profile file)");
   const std::string name = p.filename().string();
   if (!name.empty() && (name.front() == 'R' || name.front() == 'r')) {
     return read_two_column_profile(path, ProfileKind::kWheel);

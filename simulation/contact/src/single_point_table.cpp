@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <sstream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 
