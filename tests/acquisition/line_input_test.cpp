@@ -81,7 +81,7 @@ TEST(LineInput, RefusesOverlongLineNamingFileAndLine) {
 // Tests that a missing file is an InputError naming it.
 TEST(LineInput, RefusesMissingFileNamingIt) {
   expect_input_error([] { LineInput::open("/nonexistent/dir/x.csv"); },
-                     {"/nonexistent/dir/x.csv", "cannot open"});
+                     {"/nonexistent/dir/x.csv", "no such file"});
 }
 
 // Tests the blank trimming and quoting helpers used in messages.

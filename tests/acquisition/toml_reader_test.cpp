@@ -63,7 +63,7 @@ TEST(TomlReaderTest, SyntaxErrorsAndMissingFilesNameTheFile) {
   expect_input_error([&] { parse_toml_file(bad, "simulation case"); },
                      {"bad_case.toml", "row 1", "syntax error"});
   expect_input_error([&] { parse_toml_file(dir / "none.toml", "simulation case"); },
-                     {"none.toml", "expected a readable simulation case"});
+                     {"none.toml", "no such file (expected a simulation case)"});
 }
 
 }  // namespace

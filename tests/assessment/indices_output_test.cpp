@@ -118,8 +118,13 @@ TEST(WriteIndices, FailureLeavesNeitherFile) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().filename(), "INDICES.csv") << "left behind: " << entry.path();
   }
-  EXPECT_ANY_THROW(write_indices(small_result(), dir / "missing_dir" / "INDICES.csv"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "missing_dir"));
+  // A folder that cannot be created (its parent is a file) fails the same
+  // way; a missing folder is created (every output's rule, AtomicOutput).
+  testing::write_file(dir / "plain_file", "x\n");
+  EXPECT_ANY_THROW(write_indices(small_result(), dir / "plain_file" / "sub" / "INDICES.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "INDICES.settings.toml"));
+  EXPECT_NO_THROW(write_indices(small_result(), dir / "missing_dir" / "INDICES.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "missing_dir" / "INDICES.settings.toml"));
 }
 
 // Tests the write order: when the table cannot be placed (its target is a

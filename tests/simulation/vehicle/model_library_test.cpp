@@ -331,7 +331,7 @@ TEST(ModelLibraryTest, TomlSyntaxErrorsNameFileAndLine) {
       [&] { read_wheel_rail_setup(file); },
       {file.string(), fmt::format("row {}", line_of(text, "= = 2056")), "syntax error"});
   expect_input_error([&] { read_two_axle_bogie_parameters(dir / "absent.toml"); },
-                     {(dir / "absent.toml").string(), "readable vehicle file"});
+                     {(dir / "absent.toml").string(), "no such file (expected a vehicle file)"});
 }
 
 TEST(ModelLibraryTest, OptionalGroupsAndGridOverride) {
