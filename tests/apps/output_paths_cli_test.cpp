@@ -115,7 +115,9 @@ TEST_F(OutputPathsCliTest, UnwritableFolderIsRefusedBeforeTheWork) {
         << r.output;
     EXPECT_EQ(r.output.find("building"), std::string::npos) << r.output;
   }
-  fs::permissions(folder, fs::perms::owner_all, fs::perm_options::add);
+  // Give the folder back its mode so that the scratch folder can be removed
+  // (only the test's own folder: /proc stays as it is).
+  if (::geteuid() != 0) fs::permissions(folder, fs::perms::owner_all, fs::perm_options::add);
 }
 
 // The one rule for a missing folder: it is created (the quick commands).
