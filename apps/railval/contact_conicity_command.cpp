@@ -21,6 +21,7 @@
 #include "railval/cli_ranges.hpp"
 #include "railval/contact_commands.hpp"
 #include "railval/contact_wheelset_options.hpp"
+#include "railval/output_guard.hpp"
 #include "railval/simulation/contact/equivalent_conicity.hpp"
 
 namespace railval::app {
@@ -126,17 +127,13 @@ void run_conicity(const ConicityCommandOptions& cli) {
                       fmt::format("expected a finite margin >= 0 mm, got {}", cli.margin_mm));
   }
   std::vector<double> amplitudes_mm = parse_range(cli.amplitudes, "--amplitudes");
-  // Remove the grid's binary rounding (1 + 3 * 0.1 = 1.3000000000000003) so the
-  // output shows the amplitude asked for; 1e-9 mm is far below any use.
-  for (double& a : amplitudes_mm) a = std::round(a * 1e9) / 1e9;
   if (!(amplitudes_mm.front() > 0.0)) {
     throw_input_error({"command line", 0, "--amplitudes"},
                       fmt::format("expected amplitudes > 0 mm, got '{}'", cli.amplitudes));
   }
   const std::filesystem::path output(cli.output);
-  acquisition::refuse_overwriting_inputs(
-      output, {cli.delta_r, cli.wheelset.wheel_left, cli.wheelset.wheel_right,
-               cli.wheelset.rail_left, cli.wheelset.rail_right});
+  check_outputs({{"-o", output}}, {cli.delta_r, cli.wheelset.wheel_left, cli.wheelset.wheel_right,
+                                   cli.wheelset.rail_left, cli.wheelset.rail_right});
 
   const std::string source = cli.delta_r.empty() ? "wheelset profiles" : cli.delta_r;
   std::vector<double> tan_gamma_e;

@@ -18,6 +18,7 @@
 #include "railval/acquisition/input_error.hpp"
 #include "railval/acquisition/number_format.hpp"
 #include "railval/contact_commands.hpp"
+#include "railval/output_guard.hpp"
 #include "railval/simulation/contact/creep.hpp"
 #include "railval/simulation/contact/kalker_coefficients.hpp"
 
@@ -116,7 +117,7 @@ CreepCase read_case(const CsvTable& table, std::size_t row) {
 
 void run_creep(const CreepCommandOptions& cli) {
   const sc::CreepModel model = sc::parse_creep_model(cli.model);
-  acquisition::refuse_overwriting_inputs(cli.output, {cli.cases});
+  check_outputs({{"-o", cli.output}}, {cli.cases});
   const CsvTable table = CsvTable::read(cli.cases);
   for (std::string_view name : kRequiredColumns) table.require_column(name);
   for (std::string_view name : kOutputColumns) {
@@ -132,9 +133,18 @@ void run_creep(const CreepCommandOptions& cli) {
   std::vector<sc::CreepForces> forces;
   forces.reserve(table.rows());
   double max_utilisation = 0.0;  // |F| / (mu N) over loaded cases
+  std::vector<bool> refused(table.rows(), false);
+  std::size_t refusals = 0;
   for (std::size_t row = 0; row < table.rows(); ++row) {
     const CreepCase c = read_case(table, row);
     forces.push_back(sc::creep_forces(model, c.patch, c.creepages, c.polach, cli.grid));
+    // The saturating laws stay within mu N; the linear one overflows for
+    // creepages near 1e300: never a non-finite force, the row is left empty.
+    if (!std::isfinite(forces.back().fx) || !std::isfinite(forces.back().fy)) {
+      refused[row] = true;
+      ++refusals;
+      continue;
+    }
     const double limit = c.patch.friction * c.patch.normal_force;
     if (limit > 0.0) {
       max_utilisation =
@@ -157,6 +167,10 @@ void run_creep(const CreepCommandOptions& cli) {
       text += ',';
     }
     const sc::CreepForces& f = forces[row];
+    if (refused[row]) {
+      text += with_mz ? ",,\n" : ",\n";
+      continue;
+    }
     text += acquisition::format_double(1e-3 * f.fx + 0.0);  // + 0.0: -0 written as 0
     text += ',';
     text += acquisition::format_double(1e-3 * f.fy + 0.0);
@@ -168,8 +182,15 @@ void run_creep(const CreepCommandOptions& cli) {
   }
 
   acquisition::write_file_atomically(cli.output, text);
-  fmt::print("{} contact cases, creep law {}: largest |F|/(mu N) {:.4g}; wrote {}\n", table.rows(),
-             sc::creep_model_name(model), max_utilisation, cli.output);
+  fmt::print("{} contact cases, creep law {}: largest |F|/(mu N) {:.4g}", table.rows(),
+             sc::creep_model_name(model), max_utilisation);
+  if (refusals > 0) {
+    fmt::print(
+        "; {} refused, their forces left empty (not finite: the linear law does not "
+        "saturate, use she, polach or fastsim)",
+        refusals);
+  }
+  fmt::print("; wrote {}\n", cli.output);
 }
 
 }  // namespace

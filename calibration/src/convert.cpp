@@ -12,6 +12,7 @@
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/channel_names.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/progress.hpp"
 #include "railval/acquisition/record_io.hpp"
 
@@ -324,6 +325,13 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
     }
   }
   progress.finish();
+  // A header without rows is a valid empty record, but no conversion: an
+  // empty force file would pass for a result (the writer removes its
+  // temporary file).
+  if (summary.rows == 0) {
+    throw_input_error({file, 0, acq::kTimeChannel},
+                      "expected at least one row of samples to convert, got a header and no rows");
+  }
   writer->commit();
   return summary;
 }

@@ -118,8 +118,13 @@ TEST(WriteIndices, FailureLeavesNeitherFile) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().filename(), "INDICES.csv") << "left behind: " << entry.path();
   }
-  EXPECT_ANY_THROW(write_indices(small_result(), dir / "missing_dir" / "INDICES.csv"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "missing_dir"));
+  // A folder that cannot be created (its parent is a file) fails the same
+  // way; a missing folder is created (every output's rule, AtomicOutput).
+  testing::write_file(dir / "plain_file", "x\n");
+  EXPECT_ANY_THROW(write_indices(small_result(), dir / "plain_file" / "sub" / "INDICES.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "INDICES.settings.toml"));
+  EXPECT_NO_THROW(write_indices(small_result(), dir / "missing_dir" / "INDICES.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "missing_dir" / "INDICES.settings.toml"));
 }
 
 // Tests the write order: when the table cannot be placed (its target is a
@@ -169,6 +174,32 @@ TEST(AssessmentResult, TableListsRowsAndPassState) {
   EXPECT_NE(table.find("derailment_coefficient"), std::string::npos);
   EXPECT_NE(table.find("S1_curve_R600"), std::string::npos);
   EXPECT_TRUE(r.all_pass());
+}
+
+// A Q/P above its limit that passes says why (GB/T 5599-1985's short-impulse
+// rule, from the duration row after it), and every row shows its unit.
+TEST(AssessmentResult, TableShowsUnitsAndWhyAQpAboveItsLimitPasses) {
+  AssessmentResult r = small_result();
+  r.rows[0].value = 1.649;
+  IndexRow impulse;
+  impulse.item = "W1.L";
+  impulse.index = "derailment_impulse";
+  impulse.value = 0.02;
+  impulse.unit = "s";
+  impulse.limit = 0.05;
+  impulse.limit2 = 0.04 / 0.02;
+  impulse.verdict = "n/a";
+  r.rows.insert(r.rows.begin() + 1, impulse);
+  const std::string table = r.format_table();
+  EXPECT_NE(table.find(" unit "), std::string::npos) << table;
+  EXPECT_NE(table.find("1.649        1.2 -    pass"), std::string::npos) << table;
+  EXPECT_NE(table.find("short impulse: above 1.2 for 0.02 s < 0.05 s, within c/t = 2"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("0.02       0.05 s    n/a"), std::string::npos) << table;
+  // Below its limit: no note.
+  r.rows[0].value = 0.8;
+  EXPECT_EQ(r.format_table().find("short impulse"), std::string::npos);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/number_format.hpp"
 
 namespace railval::simulation::contact {
@@ -22,8 +23,7 @@ namespace {
 constexpr double kMPerMm = 1e-3;
 
 std::vector<std::string> read_lines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error({path}, "expected a readable profile file, got none at this path");
+  std::istringstream in(acquisition::read_input_text(path, "profile file"));
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) {
@@ -269,10 +269,13 @@ Profile read_simpack_profile(const std::string& path) {
                  path, std::move(where));
 }
 
-Profile read_profile(const std::string& path) {
+Profile read_profile(const std::string& path, std::optional<ProfileKind> role) {
   const std::filesystem::path p(path);
   const std::string ext = p.extension().string();
   if (ext == ".prw" || ext == ".prr") return read_simpack_profile(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec))
+    throw_input_error({path}, "no such file (expected a profile file)");
   const std::string name = p.filename().string();
   if (!name.empty() && (name.front() == 'R' || name.front() == 'r')) {
     return read_two_column_profile(path, ProfileKind::kWheel);
@@ -280,9 +283,11 @@ Profile read_profile(const std::string& path) {
   if (!name.empty() && (name.front() == 'S' || name.front() == 's')) {
     return read_two_column_profile(path, ProfileKind::kRail);
   }
+  if (role) return read_two_column_profile(path, *role);
   throw_input_error({path},
                     "expected a .prw/.prr file or a name starting with R (wheel) or S "
-                    "(rail), got neither; give the kind explicitly");
+                    "(rail), got neither; give the kind explicitly (the option or key naming "
+                    "the file, e.g. --wheel-left or wheel_profile, gives it)");
 }
 
 }  // namespace railval::simulation::contact
