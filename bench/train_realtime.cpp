@@ -9,12 +9,12 @@
 //      1e-4 s;
 //   2. the cost per vehicle per step against a one-vehicle train of a
 //      loaded C70 on the same track, same step;
-//   3. braking to a stop (the substeps a slowing vehicle takes) against
-//      running at constant speed, HXD3 + 10 loaded C70;
-//   4. 300 vehicles (HXD3 + 239 loaded + 60 empty C70): the cost per
+//   3. 300 vehicles (HXD3 + 239 loaded + 60 empty C70): the cost per
 //      vehicle per step against the 66-vehicle train's (linearity), and the
 //      memory each added vehicle takes (resident set growth from 66 to 300
-//      vehicles over 234; the contact tables are shared).
+//      vehicles over 234; the contact tables are shared);
+//   4. braking to a stop (the substeps a slowing vehicle takes) against
+//      running at constant speed, HXD3 + 10 loaded C70.
 // Every run records all its vehicles' channels into a writer that keeps
 // nothing. Nothing here is a pass/fail test.
 //
@@ -165,18 +165,6 @@ int main(int argc, char** argv) {
                b2.factor(), b2.factor() / t2.factor(), 100.0 * pneumatics / b2.wall);
   }
 
-  {
-    // Braking to a stop: as the vehicles slow they take more substeps (the
-    // creep time constant, train_run.hpp); against the same short train at
-    // its constant 80 km/h.
-    const std::string short_train = "HXD3 + 10*C70-loaded";
-    const Timing cruise = steps_only(prepare(short_train), 2, 10.0);
-    const Timing stop = steps_only(prepare(short_train, 0.0, true), 2, 200.0);
-    fmt::print("{}: emergency from 80 km/h to the stop ({:.1f} s simulated), 2 threads: {:.2f} of "
-               "the real-time factor at constant 80 km/h\n",
-               short_train, stop.simulated, stop.factor() / cruise.factor());
-  }
-
   const double after66 = resident_bytes();
   const rs::PreparedCase train300 = prepare("HXD3 + 239*C70-loaded + 60*C70-empty");
   rt::TrainState state300(train300.model());
@@ -188,5 +176,16 @@ int main(int argc, char** argv) {
              (after300 - after66) / 234.0 / 1e6);
   fmt::print("  (the 66-vehicle train with its contact tables took {:.1f} MB)\n",
              (after66 - before66) / 1e6);
+  {
+    // Braking to a stop: as the vehicles slow they take more substeps (the
+    // creep time constant, train_run.hpp); against the same short train at
+    // its constant 80 km/h.
+    const std::string short_train = "HXD3 + 10*C70-loaded";
+    const Timing cruise = steps_only(prepare(short_train), 2, 10.0);
+    const Timing stop = steps_only(prepare(short_train, 0.0, true), 2, 200.0);
+    fmt::print("{}: emergency from 80 km/h to the stop ({:.1f} s simulated), 2 threads: {:.2f} of "
+               "the real-time factor at constant 80 km/h\n",
+               short_train, stop.simulated, stop.factor() / cruise.factor());
+  }
   return 0;
 }

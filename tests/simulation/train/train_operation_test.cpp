@@ -251,34 +251,38 @@ TrainStop braking_run(const TrainModel& model, Operation::Mode mode, double kmh,
   return s.stop.value_or(TrainStop{});
 }
 
-// Tests the stopping distances of a 66-vehicle loaded train against TB/T
+// Checks the stopping distance of a 66-vehicle loaded train against TB/T
 // 1407's calculation with the same converted braking ratio (the model's
 // shoe forces at its steady cylinder pressure): within 10 % (the issue's:
 // the calculation's idle time t_k stands for the build-up the model
 // simulates). Emergency: t_k = 1.6 + 0.065 n; service (70 kPa): t_k = 3.6 +
 // 0.00176 r n, r in kPa, n = 65 wagons.
-TEST(TrainOperationLong, StoppingDistancesAgainstTbt1407) {
+void check_stopping_distance(Operation::Mode mode, double kmh) {
   const TrainModel model = library_train("HXD3 + 65*C70-loaded");
-  const double theta_e = converted_braking_ratio(model, BrakeCommand::kEmergency, 0.0);
-  const double theta_s = converted_braking_ratio(model, BrakeCommand::kService, 70e3);
-  std::printf("[figure] converted braking ratio: emergency %.4f, 70 kPa service %.4f\n", theta_e,
-              theta_s);
-  struct Case {
-    Operation::Mode mode;
-    double kmh, reduction, idle, theta;
-  };
-  const Case cases[] = {{Operation::Mode::kEmergency, 80.0, 0.0, 1.6 + 0.065 * 65, theta_e},
-                        {Operation::Mode::kEmergency, 90.0, 0.0, 1.6 + 0.065 * 65, theta_e},
-                        {Operation::Mode::kService, 80.0, 70e3, 3.6 + 0.00176 * 70 * 65, theta_s}};
-  for (const Case& c : cases) {
-    const TrainStop stop = braking_run(model, c.mode, c.kmh, c.reduction);
-    const double tbt = tbt_braking_distance(model, c.kmh, c.idle, c.theta);
-    std::printf("[figure] %s from %.0f km/h: %.1f m in %.1f s; TB/T 1407 %.1f m (%+.1f %%)\n",
-                c.mode == Operation::Mode::kEmergency ? "emergency" : "70 kPa service", c.kmh,
-                stop.braking_distance, stop.braking_time, tbt,
-                100.0 * (stop.braking_distance / tbt - 1.0));
-    EXPECT_NEAR(stop.braking_distance, tbt, 0.1 * tbt) << c.kmh << " km/h";
-  }
+  const bool emergency = mode == Operation::Mode::kEmergency;
+  const double reduction = emergency ? 0.0 : 70e3;
+  const double theta = converted_braking_ratio(
+      model, emergency ? BrakeCommand::kEmergency : BrakeCommand::kService, reduction);
+  const double idle = emergency ? 1.6 + 0.065 * 65 : 3.6 + 0.00176 * 70 * 65;
+  const TrainStop stop = braking_run(model, mode, kmh, reduction);
+  const double tbt = tbt_braking_distance(model, kmh, idle, theta);
+  std::printf("[figure] %s from %.0f km/h: %.1f m in %.1f s; TB/T 1407 %.1f m with theta_h %.4f "
+              "(%+.1f %%)\n",
+              emergency ? "emergency" : "70 kPa service", kmh, stop.braking_distance,
+              stop.braking_time, tbt, theta, 100.0 * (stop.braking_distance / tbt - 1.0));
+  EXPECT_NEAR(stop.braking_distance, tbt, 0.1 * tbt) << kmh << " km/h";
+}
+
+// Tests the stopping distances of HXD3 + 65 loaded C70 (check above), one
+// test each so that ctest runs them side by side.
+TEST(TrainOperationLong, EmergencyStoppingDistanceFrom80KmhAgainstTbt1407) {
+  check_stopping_distance(Operation::Mode::kEmergency, 80.0);
+}
+TEST(TrainOperationLong, EmergencyStoppingDistanceFrom90KmhAgainstTbt1407) {
+  check_stopping_distance(Operation::Mode::kEmergency, 90.0);
+}
+TEST(TrainOperationLong, ServiceStoppingDistanceFrom80KmhAgainstTbt1407) {
+  check_stopping_distance(Operation::Mode::kService, 80.0);
 }
 
 // Tests a run of timed events on HXD3 + 10 loaded C70 from 72 km/h, level
