@@ -35,8 +35,10 @@ void run_assess(const AssessCommandOptions& cli) {
                                                            : assessment::VehicleClass::kFreight;
   // Not given: 0, so a train record's attributes give each vehicle's own
   // (a record without them is refused). Given, it must be > 0.
-  if (cli.axle_load_given && !(options.static_axle_load_kN > 0)) {
-    throw InputError(fmt::format("static axle load: expected a value > 0 kN, got {}",
+  if (cli.axle_load_given && !(options.static_axle_load_kN > 0 &&
+                               options.static_axle_load_kN <= assessment::kMaximumStaticAxleLoad_kN)) {
+    throw InputError(fmt::format("--static-axle-load-kN: expected a value in (0, {:g}] kN, got {}",
+                                 assessment::kMaximumStaticAxleLoad_kN,
                                  options.static_axle_load_kN));
   }
   if (!cli.axle_load_given) options.static_axle_load_kN = 0;

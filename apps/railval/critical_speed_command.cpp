@@ -81,6 +81,18 @@ void run_critical_speed(const CriticalSpeedCommandOptions& cli) {
   const sv::VehicleType vehicle = sv::load_vehicle_type(file, cache);
   // The vehicle file, its based_on chain, profiles and tables are read now.
   refuse_outputs_over_read_inputs({{"-o", cli.output}});
+  // A kick must leave the wheelsets on their contact tables (+-16 mm by
+  // default: flange contact and gauge irregularities): beyond them a wheel
+  // has no contact at all, the run ends at once and nothing is found.
+  for (const sv::WheelsetSpec& w : vehicle.wheelsets)
+    for (const auto* table : {w.left.get(), w.right.get()}) {
+      const double reach = std::min(-table->grid().lateral_min, table->grid().lateral_max);
+      if (!(kick_mm * 1e-3 < reach))
+        throw InputError(fmt::format(
+            "--kick-mm: expected a kick inside the contact tables' lateral range (below {:g} mm), "
+            "got {:g} mm",
+            reach * 1e3, kick_mm));
+    }
   // One line per speed tried (each is seconds to a minute of simulation).
   const auto report = [&](double v, double value) {
     if (linear)

@@ -261,8 +261,10 @@ bool is_train_record(const RecordHeader& header) {
 
 std::string AssessOptions::validate() const {
   if (standard.empty()) return "standard: expected a profile name, got an empty string";
-  if (!std::isfinite(static_axle_load_kN) || !(static_axle_load_kN > 0)) {
-    return fmt::format("static axle load: expected a value > 0 kN, got {}", static_axle_load_kN);
+  if (!std::isfinite(static_axle_load_kN) || !(static_axle_load_kN > 0) ||
+      static_axle_load_kN > kMaximumStaticAxleLoad_kN) {
+    return fmt::format("static axle load: expected a value in (0, {:g}] kN, got {}",
+                       kMaximumStaticAxleLoad_kN, static_axle_load_kN);
   }
   if (block_rows == 0) return "block rows: expected a value > 0, got 0";
   for (const int v : vehicles) {

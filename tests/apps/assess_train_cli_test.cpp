@@ -145,7 +145,8 @@ TEST_F(AssessTrainCliTest, UnknownVehicleIsRefusedWithoutOutput) {
 }
 
 // Tests the override (--static-axle-load-kN for every vehicle: V17's H limit
-// becomes vehicle 0's 42.5 kN with 120 kN) and that a given 0 is refused.
+// becomes vehicle 0's 42.5 kN with 120 kN) and that a given 0, or 1e308
+// kN (beyond any axle in service: a unit mistake), is refused.
 TEST_F(AssessTrainCliTest, GivenStaticAxleLoadIsUsedForEveryVehicle) {
   const fs::path out = dir_ / "indices.csv";
   auto r = run_railval(
@@ -160,7 +161,16 @@ TEST_F(AssessTrainCliTest, GivenStaticAxleLoadIsUsedForEveryVehicle) {
   r = run_railval(
       fmt::format("assess '{}' --static-axle-load-kN 0 -o '{}'", train_.string(), out.string()));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("static axle load"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--static-axle-load-kN: expected a value in (0, 500] kN, got 0"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = run_railval(
+      fmt::format("assess '{}' --static-axle-load-kN 1e308 -o '{}'", train_.string(), out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--static-axle-load-kN: expected a value in (0, 500] kN"),
+            std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -119,6 +119,13 @@ TEST_F(CriticalSpeedCliTest, BadOptionsAndVehiclesExitTwoAndWriteNothing) {
   r = run_railval("critical-speed C70-empty --kick-mm 0" + o);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--kick-mm"), std::string::npos) << r.output;
+  // 1e6 mm: off the contact tables (+-16 mm) before the first step.
+  r = run_railval("critical-speed C70-empty --kick-mm 1e6" + o);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--kick-mm: expected a kick inside the contact tables' lateral range "
+                          "(below 16 mm), got 1e+06 mm"),
+            std::string::npos)
+      << r.output;
   r = run_railval("critical-speed C70-empty --speed-kmh 0:100" + o);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--speed-kmh"), std::string::npos) << r.output;

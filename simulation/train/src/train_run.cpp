@@ -488,6 +488,14 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
   };
   detail::StepPool pool(summary.threads, work);
 
+  // The time after k steps: k / (1 / step) when steps per second are whole
+  // (k / 10000 is the double nearest k x 1e-4 s, so 34.06 prints as 34.06),
+  // else k step; never the running sum (which drifts: 34.060000000568905).
+  const double per_second = std::round(1.0 / o.step);
+  const bool whole = std::abs(1.0 / o.step - per_second) < 1e-9 * per_second;
+  auto time_after = [&](long long k) {
+    return whole ? static_cast<double>(k) / per_second : static_cast<double>(k) * o.step;
+  };
   const long long per_output = std::llround(o.output_interval / o.step);
   const long long total = std::llround(o.duration / o.step);
   double last_report = 0.0;
@@ -507,7 +515,8 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
     if (driver) driver->drive(state);
     pool.run(work);
     ++summary.steps;
-    state.time = state.vehicles[0].time;
+    state.time = time_after(k);
+    for (sv::VehicleState& v : state.vehicles) v.time = state.time;
     for (std::size_t i = 0; i < n; ++i)
       if (diverged[i]) {
         summary.divergence = TrainDivergence{i, *diverged[i]};

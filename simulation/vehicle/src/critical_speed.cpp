@@ -56,7 +56,10 @@ std::string critical_speed_trace_csv(const CriticalSpeedSummary& s, bool linear)
   std::string text = linear ? "speed_kmh,speed_m_per_s,growth_per_s\n"
                             : "speed_kmh,speed_m_per_s,w1_amplitude_mm,diverged\n";
   for (const auto& [v, value] : s.trace) {
-    text += fmt::format("{},{}", format_double(v / (1.0 / 3.6)), format_double(v));  // as km/h were read
+    // km/h to 1e-6 km/h, far below any speed grid, so that a grid's 345.6
+    // prints as 345.6 (m/s x 3.6 carries the conversion's last bit).
+    const double kmh = std::round(v * 3.6 * 1e6) / 1e6;
+    text += fmt::format("{},{}", format_double(kmh), format_double(v));
     if (linear)
       text += fmt::format(",{}\n", format_double(value));
     else if (std::isinf(value))
@@ -118,7 +121,10 @@ CriticalSpeedSummary nonlinear_critical_speed(const VehicleType& vehicle,
   const Eigen::Index y1 = kBodyDofs * vehicle.wheelsets.front().body + kY;
   const long long steps = std::llround(o.run_time / o.step);
   const long long last_second = std::llround(1.0 / o.step);
-  for (double v = o.speed_max; v >= o.speed_min - 1e-9; v -= o.speed_step) {
+  // Speeds max - i step (a running difference would carry its rounding on).
+  for (long long i = 0;; ++i) {
+    const double v = o.speed_max - static_cast<double>(i) * o.speed_step;
+    if (v < o.speed_min - 1e-9) break;
     state.motion.speed = v;
     // Over the last two seconds: the range of the second before last sets
     // the mid-range and a hysteresis band (a quarter of the half range), the

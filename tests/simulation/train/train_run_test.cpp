@@ -252,6 +252,25 @@ TEST(TrainRunLong, CurvingUnderCompression) {
   EXPECT_NEAR(mean_over(pushed->channel("C3.F_kN"), from), -1e-3 * force, 0.01e-3 * force);
 }
 
+// Tests that a record's times are whole numbers of steps and not their
+// running sum: after 5000 steps of 1e-4 s each row's time is the double
+// nearest r x 1e-3 s (k / 10000), so it prints at 4 decimals with nothing
+// after (a sum drifts by ~1e-12 and printed 34.060000000568905).
+TEST(TrainRun, RecordTimesAreWholeSteps) {
+  const TrainModel model = library_train("C70-loaded");
+  TrainRunOptions o = options_for(model, 20.0, 0.5, 1e-4);
+  TrainState state(model);
+  MemoryWriter w(train_record_header(model, o));
+  ASSERT_TRUE(run_train(model, {}, o, state, w).ok());
+  const std::vector<double>& time = w.channel("time_s");
+  ASSERT_EQ(time.size(), 501u);
+  for (std::size_t r = 0; r < time.size(); ++r) {
+    EXPECT_EQ(time[r], static_cast<double>(r) / 1000.0) << r;
+    EXPECT_EQ(std::stod(fmt::format("{:.4f}", time[r])), time[r]) << fmt::format("{}", time[r]);
+  }
+  EXPECT_EQ(state.time, 0.5);
+}
+
 // Tests that a one-vehicle train at constant speed with no forces gives the
 // single-vehicle run: the frame running free reproduces the prescribed run.
 // They differ only where the kicked wheelsets' longitudinal creep forces do

@@ -143,3 +143,21 @@ TEST(CriticalSpeedTest, HuntingCycleFollowedDownInSpeed) {
 
 }  // namespace
 }  // namespace railval::simulation::vehicle
+
+namespace railval::simulation::vehicle {
+namespace {
+
+// Tests that the trace prints a speed grid's km/h as written: 96 m/s is
+// 345.6 km/h, which 96 x 3.6 in doubles gives as 345.59999999999997; the
+// grid max - i step (not a running difference) and km/h to 1e-6 km/h.
+TEST(CriticalSpeedTrace, SpeedsPrintAsTheGridWasWritten) {
+  CriticalSpeedSummary s;
+  s.trace = {{96.0, 1e-3}, {360.0 / 3.6 - 3 * (1.2 / 3.6), 2e-3}};
+  const std::string csv = critical_speed_trace_csv(s, false);
+  EXPECT_NE(csv.find("\n345.6,96,1,0\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n356.4,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find("99999"), std::string::npos) << csv;
+}
+
+}  // namespace
+}  // namespace railval::simulation::vehicle

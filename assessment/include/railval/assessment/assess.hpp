@@ -32,6 +32,10 @@
 
 namespace railval::assessment {
 
+// kN: above any axle in service (heavy haul runs 40 t, 392 kN); a larger
+// static axle load is a unit mistake (N for kN) that would pass every wheel.
+inline constexpr double kMaximumStaticAxleLoad_kN = 500.0;
+
 struct AssessOptions {
   std::string standard = "gb5599-1985";               // built-in profile name
   std::optional<std::filesystem::path> profile_file;  // TOML overrides of the profile
