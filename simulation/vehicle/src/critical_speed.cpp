@@ -56,9 +56,9 @@ std::string critical_speed_trace_csv(const CriticalSpeedSummary& s, bool linear)
   std::string text = linear ? "speed_kmh,speed_m_per_s,growth_per_s\n"
                             : "speed_kmh,speed_m_per_s,w1_amplitude_mm,diverged\n";
   for (const auto& [v, value] : s.trace) {
-    // km/h to 1e-6 km/h, far below any speed grid, so that a grid's 345.6
-    // prints as 345.6 (m/s x 3.6 carries the conversion's last bit).
-    const double kmh = std::round(v * 3.6 * 1e6) / 1e6;
+    // km/h to 1e-9 km/h, far below any speed grid or bisection's step, so
+    // that a grid's 345.6 prints as 345.6 (m/s x 3.6 carries the last bit).
+    const double kmh = std::round(v * 3.6 * 1e9) / 1e9;
     text += fmt::format("{},{}", format_double(kmh), format_double(v));
     if (linear)
       text += fmt::format(",{}\n", format_double(value));

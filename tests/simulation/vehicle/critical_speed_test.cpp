@@ -149,7 +149,7 @@ namespace {
 
 // Tests that the trace prints a speed grid's km/h as written: 96 m/s is
 // 345.6 km/h, which 96 x 3.6 in doubles gives as 345.59999999999997; the
-// grid max - i step (not a running difference) and km/h to 1e-6 km/h.
+// grid max - i step (not a running difference) and km/h to 1e-9 km/h.
 TEST(CriticalSpeedTrace, SpeedsPrintAsTheGridWasWritten) {
   CriticalSpeedSummary s;
   s.trace = {{96.0, 1e-3}, {360.0 / 3.6 - 3 * (1.2 / 3.6), 2e-3}};
