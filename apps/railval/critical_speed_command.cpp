@@ -127,19 +127,35 @@ void run_critical_speed(const CriticalSpeedCommandOptions& cli) {
   }
 
   fmt::print("{}: {}\n", vehicle.name, s.brief(cli.method.c_str()));
-  if (!s.found && !s.trace.empty()) {
-    // Which end of the bracket to move (a bisection tries the top first).
-    if (limit_cycle)
-      fmt::print("no cycle of 1 mm lives at {:.1f} km/h: raise the top speed or the kick\n",
-                 bracket.end);
+  // What was tried is kept (the trace), but a search that did not establish
+  // its result says why and which start would, and exits 1.
+  std::string advice;
+  if (!s.found) {
+    if (s.trace.empty() || std::isinf(s.trace.front().second))
+      advice = fmt::format(
+          "the run at {:.1f} km/h left the contact tables before anything was measured (flange "
+          "climb, or a step too large): a smaller --step-s or a lower top speed",
+          bracket.end);
+    else if (limit_cycle && s.decaying_at_top)
+      advice = fmt::format(
+          "the kick was still decaying at {:.1f} km/h, so no cycle was established there: raise "
+          "the top speed, or a larger --kick-mm or a longer --run-s",
+          bracket.end);
+    else if (limit_cycle)
+      advice = fmt::format("no cycle of 1 mm lives at {:.1f} km/h: raise the top speed or the kick",
+                           bracket.end);
     else if (s.trace.size() == 1)
-      fmt::print("stable at the top of the bracket, {:.1f} km/h: raise it\n", bracket.end);
+      advice = fmt::format("stable at the top of the bracket, {:.1f} km/h: raise it", bracket.end);
     else
-      fmt::print("unstable at the bottom of the bracket, {:.1f} km/h: lower it\n", bracket.begin);
+      advice = fmt::format(
+          "unstable at the bottom of the bracket, {:.1f} km/h: lower it (or a smaller --step-s)",
+          bracket.begin);
   }
-  if (cli.output.empty()) return;
-  acquisition::write_file_atomically(cli.output, sv::critical_speed_trace_csv(s, linear));
-  fmt::print("written: {}\n", cli.output);
+  if (!cli.output.empty()) {
+    acquisition::write_file_atomically(cli.output, sv::critical_speed_trace_csv(s, linear));
+    fmt::print("written: {} (the speeds tried)\n", cli.output);
+  }
+  if (!advice.empty()) throw std::runtime_error("no critical speed established: " + advice);
 }
 
 }  // namespace

@@ -58,11 +58,12 @@ TEST_F(CriticalSpeedCliTest, LinearCriticalSpeedOfTheReferenceVehicle) {
     // or above it.
     EXPECT_EQ(row[2] > 0.0, row[1] >= 53.87 - 1e-6) << row[1];
   }
-  // A bracket above it: unstable at its bottom, said so.
+  // A bracket above it: unstable at its bottom, said so, exit 1 (nothing
+  // established), the two speeds tried kept.
   const auto above = run_railval(
       fmt::format("critical-speed reference-vehicle --method linear --speed-kmh 200:300 -o '{}'",
                   out.string()));
-  ASSERT_EQ(above.exit_code, 0) << above.output;
+  ASSERT_EQ(above.exit_code, 1) << above.output;
   EXPECT_NE(above.output.find("unstable at the bottom of the bracket, 200.0 km/h"),
             std::string::npos)
       << above.output;
@@ -92,15 +93,47 @@ TEST_F(CriticalSpeedCliTest, LimitCycleCriticalSpeedOfTheEmptyWagon) {
   EXPECT_EQ(trace[3][3], 0.0);
 }
 
-// A bracket whose top is stable: not found, said so, one row.
+// Searches whose start shows no cycle are refused with the advice that
+// fits, exit 1, the speeds tried kept: at 108 km/h a 2 s run leaves the 10
+// mm kick still decaying at 1.3 mm (above the 1 mm that counts as alive,
+// which the search once took for a cycle and reported 108 km/h); a 2 ms
+// step leaves the contact tables at the first speed (its row marked).
+TEST_F(CriticalSpeedCliTest, ASearchWhoseStartShowsNoCycleIsNoResult) {
+  const auto out = dir_ / "trace.csv";
+  auto r = run_railval(fmt::format(
+      "critical-speed C70-empty --speed-kmh 36:108 --run-s 2 -o '{}'", out.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("no critical speed established: the kick was still decaying at 108.0 "
+                          "km/h, so no cycle was established there"),
+            std::string::npos)
+      << r.output;
+  auto trace = rows(out);
+  ASSERT_EQ(trace.size(), 1u);
+  EXPECT_GT(trace[0][2], 1.0);  // mm
+  r = run_railval(fmt::format(
+      "critical-speed C70-empty --speed-kmh 36:108 --step-s 2e-3 -o '{}'", out.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the run at 108.0 km/h left the contact tables before anything was "
+                          "measured (flange climb, or a step too large): a smaller --step-s"),
+            std::string::npos)
+      << r.output;
+  trace = rows(out);
+  ASSERT_EQ(trace.size(), 1u);
+  EXPECT_EQ(trace[0][3], 1.0);  // diverged
+}
+
+// A bracket whose top is stable: not found, said so with the advice, exit
+// 1 (no result established), the speed tried kept in the trace.
 TEST_F(CriticalSpeedCliTest, DisturbanceCriticalSpeedAboveTheBracketIsReported) {
   const auto out = dir_ / "trace.csv";
   const auto r = run_railval(fmt::format(
       "critical-speed C70-empty --method disturbance --speed-kmh 72:108 --distance-m 200 -o '{}'",
       out.string()));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("not found in the bracket"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("stable at the top of the bracket, 108.0 km/h"), std::string::npos)
+  EXPECT_NE(r.output.find("no critical speed established: stable at the top of the bracket, "
+                          "108.0 km/h: raise it"),
+            std::string::npos)
       << r.output;
   const auto trace = rows(out);
   ASSERT_EQ(trace.size(), 1u);

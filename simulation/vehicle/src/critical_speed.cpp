@@ -45,10 +45,15 @@ void bisect_speed(double lo, double hi, double tolerance, Evaluate&& evaluate,
 
 std::string CriticalSpeedSummary::brief(const char* what) const {
   if (!found) return fmt::format("{} critical speed: not found in the bracket", what);
-  return fmt::format(
-      "{} critical speed {:.1f} km/h ({:.2f} m/s), hunting {:.2f} Hz; {} speeds, "
-      "{:.1f} s simulated, {:.1f} s wall",
-      what, speed * 3.6, speed, frequency_hz, evaluations, simulated_seconds, wall_seconds);
+  const std::string frequency =
+      std::isnan(frequency_hz)
+          ? std::string("hunting frequency not measured (fewer than two cycles in the last "
+                        "second: a longer --run-s)")
+          : fmt::format("hunting {:.2f} Hz", frequency_hz);
+  return fmt::format("{} critical speed {:.1f} km/h ({:.2f} m/s), {}; {} speeds, "
+                     "{:.1f} s simulated, {:.1f} s wall",
+                     what, speed * 3.6, speed, frequency, evaluations, simulated_seconds,
+                     wall_seconds);
 }
 
 std::string critical_speed_trace_csv(const CriticalSpeedSummary& s, bool linear) {
@@ -131,7 +136,7 @@ CriticalSpeedSummary nonlinear_critical_speed(const VehicleType& vehicle,
     // last second's range is the amplitude and its upward passages through
     // the band (contact jumps add jitter that plain zero crossings would
     // count) the frequency.
-    double lo = 0.0, hi = 0.0, mid = 0.0, band = 0.0;
+    double lo = 0.0, hi = 0.0, mid = 0.0, band = 0.0, before = 0.0;  // before: m, that second's half range
     int crossings = 0;
     double first_crossing = 0.0, last_crossing = 0.0;
     bool below = false;
@@ -141,6 +146,7 @@ CriticalSpeedSummary nonlinear_critical_speed(const VehicleType& vehicle,
                        const long long k = k1 - 1;
                        const double y = state.q[y1];
                        if (k == steps - 2 * last_second || k == steps - last_second) {
+                         before = 0.5 * (hi - lo);
                          mid = 0.5 * (lo + hi);
                          band = 0.125 * (hi - lo);
                          lo = hi = y;
@@ -160,14 +166,23 @@ CriticalSpeedSummary nonlinear_critical_speed(const VehicleType& vehicle,
     s.simulated_seconds += state.time;
     state.time = 0.0;
     ++s.evaluations;
-    if (diverged) break;  // flange climbing at this speed: the cycle does not exist as such
+    if (diverged) {  // flange climbing at this speed: the cycle does not exist as such
+      s.trace.emplace_back(v, std::numeric_limits<double>::infinity());
+      if (o.on_speed) o.on_speed(v, std::numeric_limits<double>::infinity());
+      break;
+    }
     const double amplitude = 0.5 * (hi - lo);
     s.trace.emplace_back(v, amplitude);
     if (o.on_speed) o.on_speed(v, amplitude);
     if (amplitude < o.alive_amplitude) break;  // the cycle died
+    if (i == 0 && amplitude < 0.9 * before) {  // still the kick's decay
+      s.decaying_at_top = true;
+      break;
+    }
     s.found = true;
     s.speed = v;
-    s.frequency_hz = crossings > 1 ? (crossings - 1) / (last_crossing - first_crossing) : 0.0;
+    s.frequency_hz = crossings > 1 ? (crossings - 1) / (last_crossing - first_crossing)
+                                   : std::numeric_limits<double>::quiet_NaN();
   }
   s.wall_seconds = seconds_since(t0);
   return s;

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <cstdio>
 
@@ -157,6 +159,20 @@ TEST(CriticalSpeedTrace, SpeedsPrintAsTheGridWasWritten) {
   EXPECT_NE(csv.find("\n345.6,96,1,0\n"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\n356.4,"), std::string::npos) << csv;
   EXPECT_EQ(csv.find("99999"), std::string::npos) << csv;
+}
+
+// Tests that a hunting frequency that could not be measured (fewer than two
+// cycles in the judged second: NaN) is said so, never printed as 0.00 Hz.
+TEST(CriticalSpeedTrace, AnUnmeasuredFrequencyIsNotPrintedAsZero) {
+  CriticalSpeedSummary s;
+  s.found = true;
+  s.speed = 40.0;
+  s.frequency_hz = std::numeric_limits<double>::quiet_NaN();
+  const std::string brief = s.brief("limit-cycle");
+  EXPECT_EQ(brief.find("0.00 Hz"), std::string::npos) << brief;
+  EXPECT_NE(brief.find("hunting frequency not measured"), std::string::npos) << brief;
+  s.frequency_hz = 2.5;
+  EXPECT_NE(s.brief("limit-cycle").find("hunting 2.50 Hz"), std::string::npos);
 }
 
 }  // namespace

@@ -54,11 +54,15 @@ struct CriticalSpeedOptions {
 struct CriticalSpeedSummary {
   bool found = false;
   double speed = 0.0;            // m/s
-  double frequency_hz = 0.0;     // hunting frequency there
+  double frequency_hz = 0.0;     // hunting frequency there; NaN: not measured (too few cycles)
   int evaluations = 0;           // speeds tried
   double simulated_seconds = 0;  // nonlinear: total simulated time
   double wall_seconds = 0.0;
   std::vector<std::pair<double, double>> trace;  // (speed m/s, growth 1/s or amplitude m)
+  // Limit cycle: the kick was still decaying at the top speed (its last
+  // second's range below 0.9 of the second's before): no cycle was
+  // established there, so no speed below can be said to keep one.
+  bool decaying_at_top = false;
   std::string brief(const char* what) const;
 };
 
