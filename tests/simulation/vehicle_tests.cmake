@@ -20,9 +20,10 @@ railval_add_test(simulation_vehicle_tests
   DEPS railval::simulation railval_test_allocation_counter
   # The freight searches: 150 s simulated each, over 15 min under ASan; the
   # same code runs there in the shorter freight tests. The library
-  # vehicles' Zhai-against-RK4 checks: 5-8 min each under ASan; the test car's
-  # and the regularised wagon's run there.
-  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*")
+  # vehicles' and the regularised wagon's Zhai-against-RK4 checks: 5-8 min
+  # each under ASan; the test car's run there, and the regularised law's
+  # element in friction_element_test.
+  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*")
 target_include_directories(simulation_vehicle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle)
 target_compile_definitions(simulation_vehicle_tests PRIVATE
   RAILVAL_PROFILES_DIR="${PROJECT_SOURCE_DIR}/datasets/profiles"

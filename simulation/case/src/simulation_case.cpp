@@ -110,13 +110,12 @@ void read_speed(const TomlTableReader& t, SimulationCase& c) {
   if (const std::string e = c.speed.validate(); !e.empty()) t.fail("profile", nullptr, e);
 }
 
-// One of the driver's actions: `action_key` names it ("mode" for the
-// [operation] table, "action" for an event), `time_key` its time ("from_s",
-// "at_s"); a traction action holds `speed` (m/s) unless set_speed_kmh is
-// given.
-train::OperationEvent read_action(const TomlTableReader& t, const char* action_key,
-                                  const char* time_key, double speed) {
+// One of the driver's actions: the [operation] table's mode (`mode`, at
+// `from_s`) or an [[operation.event]] (`action`, at `at_s`); a traction
+// action holds `speed` (m/s) unless set_speed_kmh is given.
+train::OperationEvent read_action(const TomlTableReader& t, bool event, double speed) {
   using train::DriverAction;
+  const char* action_key = event ? "action" : "mode";
   train::OperationEvent e;
   const std::string action = t.string(action_key);
   if (action == "coast") {
@@ -137,7 +136,7 @@ train::OperationEvent read_action(const TomlTableReader& t, const char* action_k
     e.reduction = 1e3 * reduction;
   } else if (action == "emergency") {
     e.action = DriverAction::kEmergency;
-  } else if (action == "release" && std::string_view(action_key) == "action") {
+  } else if (action == "release" && event) {
     e.action = DriverAction::kRelease;
   } else if (action == "release") {
     t.fail(action_key, nullptr,
@@ -145,20 +144,18 @@ train::OperationEvent read_action(const TomlTableReader& t, const char* action_k
   } else {
     t.fail(action_key, nullptr,
            fmt::format("expected coast, traction, service{}, got '{}'",
-                       std::string_view(action_key) == "action" ? ", emergency or release"
-                                                                : " or emergency",
-                       action));
+                       event ? ", emergency or release" : " or emergency", action));
   }
   if (e.action != DriverAction::kTraction && t.has("set_speed_kmh"))
     t.fail("set_speed_kmh", nullptr, fmt::format("set_speed_kmh is for {} = \"traction\"", action_key));
   if (e.action != DriverAction::kService && t.has("reduction_kPa"))
     t.fail("reduction_kPa", nullptr, fmt::format("reduction_kPa is for {} = \"service\"", action_key));
-  if (std::string_view(time_key) == "at_s") {
-    e.time = t.number(time_key, "s", TomlBound::kNonNegative);
+  if (event) {
+    e.time = t.number("at_s", "s", TomlBound::kNonNegative);
   } else {
-    if (e.action == DriverAction::kCoast && t.has(time_key))
-      t.fail(time_key, nullptr, "from_s is for traction or braking");
-    e.time = t.optional_number(time_key, "s", TomlBound::kNonNegative).value_or(0.0);
+    if (e.action == DriverAction::kCoast && t.has("from_s"))
+      t.fail("from_s", nullptr, "from_s is for traction or braking");
+    e.time = t.optional_number("from_s", "s", TomlBound::kNonNegative).value_or(0.0);
   }
   return e;
 }
@@ -177,13 +174,13 @@ SimulationCase::CaseKey action_key(const TomlTableReader& t, const char* action_
 void read_operation(const TomlTableReader& t, SimulationCase& c) {
   t.only({"mode", "set_speed_kmh", "from_s", "reduction_kPa", "event"});
   const double speed = c.speed.points.front().second;
-  const train::OperationEvent start = read_action(t, "mode", "from_s", speed);
+  const train::OperationEvent start = read_action(t, false, speed);
   train::Operation o{start.action, start.set_speed, start.time, start.reduction, {}};
   c.operation_keys = {action_key(t, "mode")};
   if (t.has("event"))
     for (const TomlTableReader& e : t.table_array("event")) {
       e.only({"at_s", "action", "set_speed_kmh", "reduction_kPa"});
-      o.events.push_back(read_action(e, "action", "at_s", speed));
+      o.events.push_back(read_action(e, true, speed));
       const double before = o.events.size() == 1 ? o.from_time : o.events[o.events.size() - 2].time;
       if (!(o.events.back().time > before))
         e.fail("at_s", nullptr,
