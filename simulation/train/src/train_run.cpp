@@ -19,6 +19,13 @@ namespace {
 
 namespace sv = vehicle;
 
+// The most of a wheelset's creep time constant a (sub)step may take. For a
+// decay at dt / tau = x, Adams-Bashforth's second root is -0.62 at x = 0.7
+// (-1, unstable, at x = 1), and its first, 0.57, is the exact 0.50 within
+// 0.07: a loaded C70 at 2e-4 s keeps one step down to ~65 km/h (x = 0.56 at
+// 80 km/h, where Zhai is within 1 % of RK4).
+constexpr double kCreepStepFraction = 0.7;
+
 double static_axle_load(const sv::VehicleType& v) {
   return v.total_mass() * sv::kGravity / static_cast<double>(v.wheelsets.size());
 }
@@ -176,9 +183,9 @@ std::string TrainRunSummary::brief() const {
       rows);
   if (most_substeps > 1)
     out += fmt::format(
-        "\nsubsteps: up to {} per step (vehicle {}; set, or taken to keep within 0.7 of the "
+        "\nsubsteps: up to {} per step (vehicle {}; set, or taken to keep within {:g} of the "
         "wheelsets' creep time constant at low speed)",
-        most_substeps, most_substeps_vehicle);
+        most_substeps, most_substeps_vehicle, kCreepStepFraction);
   if (start) out += fmt::format("\n{}", start->brief());
   if (divergence) out += fmt::format("\n{}", divergence->message());
   if (stop)
@@ -292,24 +299,21 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
   // start (Zhai runs: the substeps it needs as it slows).
   const bool zhai = o.integrator == sv::Integrator::kZhai;
   std::vector<double> creep_time(n, std::numeric_limits<double>::infinity());
+  auto own_substeps = [&](std::size_t i) { return o.substeps.empty() ? 1 : o.substeps[i]; };
   std::vector<int> taken(n, 1);  // substeps of each vehicle's last step
   for (std::size_t i = 0; i < n; ++i) {
-    taken[i] = o.substeps.empty() ? 1 : o.substeps[i];
+    taken[i] = own_substeps(i);
     if (zhai)
       creep_time[i] = sv::creep_time_per_speed(*model.vehicles[i].type, track, state.inputs[i],
                                                state.vehicles[i], workspaces.front());
   }
   summary.most_substeps = *std::max_element(taken.begin(), taken.end());
   // Vehicle i's substeps for the next step: its own, or more while its step
-  // would pass 0.7 of its creep time constant at its speed. For a decay at
-  // dt / tau = x, Adams-Bashforth's second root is -0.62 at x = 0.7 (-1,
-  // unstable, at x = 1), and its first, 0.57, is the exact 0.50 within
-  // 0.07: a loaded C70 at 2e-4 s keeps one step down to ~65 km/h (x = 0.56
-  // at 80 km/h, where Zhai is within 1 % of RK4).
+  // would pass kCreepStepFraction of its creep time constant at its speed.
   auto substeps_of = [&](std::size_t i) {
-    const int own = o.substeps.empty() ? 1 : o.substeps[i];
+    const int own = own_substeps(i);
     const double tau = creep_time[i] * state.vehicles[i].motion.speed;  // s
-    const double needed = std::ceil(o.step / (0.7 * tau) - 1e-9);
+    const double needed = std::ceil(o.step / (kCreepStepFraction * tau) - 1e-9);
     return needed > own ? static_cast<int>(std::min<double>(needed, TrainRunOptions::kMaximumSubsteps))
                         : own;
   };
@@ -467,7 +471,7 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
       // Below 1 m/s the creep laws lose meaning: the run stops there (a
       // braking run has stopped: its end, not a failure).
       if (!diverged[i] && s.motion.speed < 1.0) {
-        if (braked)
+        if (driver && driver->last_application())  // a brake application stopped it
           stopped[i] = 1;
         else
           diverged[i] = sv::Divergence{s.time, type.bodies[0].name, "speed", s.motion.speed,
@@ -516,18 +520,16 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
     pool.run(work);
     ++summary.steps;
     state.time = time_after(k);
-    for (sv::VehicleState& v : state.vehicles) v.time = state.time;
-    for (std::size_t i = 0; i < n; ++i)
-      if (diverged[i]) {
-        summary.divergence = TrainDivergence{i, *diverged[i]};
-        break;
-      }
-    if (summary.divergence) break;
-    for (std::size_t i = 0; i < n; ++i)
+    // One pass: every vehicle's time, the first divergence, the most substeps.
+    for (std::size_t i = 0; i < n; ++i) {
+      state.vehicles[i].time = state.time;
+      if (diverged[i] && !summary.divergence) summary.divergence = TrainDivergence{i, *diverged[i]};
       if (taken[i] > summary.most_substeps) {
         summary.most_substeps = taken[i];
         summary.most_substeps_vehicle = i;
       }
+    }
+    if (summary.divergence) break;
     if (!zhai) set_inputs();
     if (output_step) finish_row();
     if (std::find(stopped.begin(), stopped.end(), 1) != stopped.end()) {
@@ -538,8 +540,7 @@ TrainRunSummary run_train(const TrainModel& model, const sv::TrackInput& track,
       for (std::size_t i = 0; i < n; ++i)
         momentum_rate += model.vehicles[i].type->total_mass() * state.vehicles[i].motion.acceleration;
       const double deceleration = std::max(-momentum_rate / model.total_mass(), 1e-3);  // m/s^2
-      const TrainDriver::Application applied =
-          driver->last_application().value_or(TrainDriver::Application{});
+      const TrainDriver::Application& applied = *driver->last_application();
       TrainStop& stop = summary.stop.emplace();
       stop.time = state.time;
       stop.distance = m.distance;

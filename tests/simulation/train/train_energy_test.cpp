@@ -147,6 +147,8 @@ TEST(TrainOperationLong, EnergyBalanceOfAnEmergencyStop) {
   EXPECT_GT(ledger.creep, 0.0);
   EXPECT_GT(dissipated_gears, 0.0);
   EXPECT_NEAR(accounted, lost, 0.005 * lost);
+  // The wagons took substeps as they slowed (without them: -0.71 %).
+  EXPECT_GT(summary.most_substeps, 1);
 }
 
 }  // namespace

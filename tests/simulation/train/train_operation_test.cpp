@@ -224,6 +224,24 @@ TEST(TrainOperation, BrakingNeedsEveryVehiclesAirBrake) {
       << o.validate(model);
 }
 
+// Tests that only a brake application stops a braking run: a wagon held
+// back by 300 kN from 10 km/h falls below 3.6 km/h before its service
+// application at 5 s: that is the run's divergence, not a stop (whose
+// braking distance would count from an application that never was).
+TEST(TrainOperation, SlowingBeforeTheApplicationIsNoStop) {
+  const TrainModel model = library_train("C70-loaded");
+  TrainRunOptions o = operated(model, 10.0, 3.0, 100.0,
+                               Operation{Operation::Mode::kService, 0.0, 5.0, 50e3, {}});
+  o.substeps.clear();
+  o.external_forces = {{0, -300e3}};
+  TrainState state(model);
+  test::NullWriter writer;
+  const TrainRunSummary s = run_train(model, {}, o, state, writer);
+  EXPECT_FALSE(s.stop) << s.brief();
+  ASSERT_TRUE(s.divergence) << s.brief();
+  EXPECT_NE(s.divergence->message().find("below 3.6 km/h"), std::string::npos) << s.brief();
+}
+
 // The converted braking ratio theta_h = sum K_h / sum W of the train's brake
 // at its steady state after `command` (60 s of pneumatics alone).
 double converted_braking_ratio(const TrainModel& model, BrakeCommand command, double reduction) {
@@ -287,19 +305,22 @@ TEST(TrainOperationLong, ServiceStoppingDistanceFrom80KmhAgainstTbt1407) {
 
 // Tests a run of timed events on HXD3 + 10 loaded C70 from 72 km/h, level
 // straight smooth track: a 50 kPa service application at 1 s, a release at
-// 15 s, power at 30 s to hold 72 km/h. Every cylinder applies, then the
+// 15 s, power at 30 s to hold 72 km/h, power off at 52 s. Every cylinder
+// applies, then the
 // release runs back along the train (each wagon's cylinder vents below 20
 // kPa, the front before the rear; the HXD3's 30 L of cylinders vent later
 // than a wagon's 11 L through the same exhaust); the brake slowed the train and power brings it
 // back, the demanded effort rising from zero at no more than the
-// locomotive's rate limit.
+// locomotive's rate limit and, coasting, falling back to zero at it; the
+// run with power prints TB/T 1407's start check.
 TEST(TrainOperationLong, TimedEventsReleaseThenPower) {
   const TrainModel model = library_train("HXD3 + 10*C70-loaded");
   const std::size_t n = model.vehicles.size();
   Operation operation{Operation::Mode::kService, 0.0, 1.0, 50e3, {}};
   operation.events = {{15.0, DriverAction::kRelease, 0.0, 0.0},
-                      {30.0, DriverAction::kTraction, 72 / 3.6, 0.0}};
-  TrainRunOptions o = operated(model, 72.0, 55.0, 1000.0, operation);
+                      {30.0, DriverAction::kTraction, 72 / 3.6, 0.0},
+                      {52.0, DriverAction::kCoast, 0.0, 0.0}};
+  TrainRunOptions o = operated(model, 72.0, 60.0, 1000.0, operation);
   o.recorded.resize(n);
   std::iota(o.recorded.begin(), o.recorded.end(), std::size_t{0});
   TrainState state(model);
@@ -307,6 +328,8 @@ TEST(TrainOperationLong, TimedEventsReleaseThenPower) {
   const TrainRunSummary s = run_train(model, {}, o, state, writer);
   ASSERT_TRUE(s.ok()) << s.brief();
   ASSERT_FALSE(s.stop) << s.brief();
+  ASSERT_TRUE(s.start) << s.brief();
+  EXPECT_TRUE(s.start->can_start()) << s.start->brief();
   const std::vector<double>& time = writer.channel("time_s");
   const std::vector<double>& speed = writer.channel("speed_kmh");
   const std::vector<double>& traction = writer.channel("V0.traction_kN");
@@ -330,14 +353,23 @@ TEST(TrainOperationLong, TimedEventsReleaseThenPower) {
   // No power while braked, then a rate-limited rise (N/s summed over the locomotives).
   EXPECT_EQ(*std::max_element(traction.begin(), traction.begin() + at(30.0)), 0.0);
   const double rate = model.vehicles[0].type->traction->rate;
-  for (std::size_t k = at(30.0); k < time.size(); ++k)
+  for (std::size_t k = at(30.0); k < at(52.0); ++k)
     EXPECT_LE(1e3 * traction[k], rate * (time[k] - 30.0) + 1.0) << time[k];
+  // Coasting from 52 s: down at the rate, to zero once its effort / rate has passed.
+  const double at_off = 1e3 * traction[at(52.0)];
+  for (std::size_t k = at(52.0) + 1; k < time.size(); ++k) {
+    EXPECT_LE(traction[k], traction[k - 1]) << time[k];
+    EXPECT_GE(1e3 * traction[k], at_off - rate * (time[k] - 52.0) - 1.0) << time[k];
+  }
+  EXPECT_GT(at_off, 0.0);
+  EXPECT_LT(at_off / rate, 7.0);  // s: so that it is off by the end
+  EXPECT_EQ(traction.back(), 0.0);
   const double slowest = *std::min_element(speed.begin() + at(15.0), speed.begin() + at(30.0));
-  std::printf("[figure] 72 km/h, 50 kPa service 1-15 s: down to %.1f km/h; %.1f km/h at 55 s "
+  std::printf("[figure] 72 km/h, 50 kPa service 1-15 s: down to %.1f km/h; %.1f km/h at 52 s "
               "(power from 30 s)\n",
-              slowest, speed.back());
+              slowest, speed[at(52.0)]);
   EXPECT_LT(slowest, 70.0);
-  EXPECT_GT(speed.back(), speed[at(30.0)] + 1.0);
+  EXPECT_GT(speed[at(52.0)], speed[at(30.0)] + 1.0);
 }
 
 // Tests emergency braking of seed 001's group 3 (HXD3 + 5 empty + 55
