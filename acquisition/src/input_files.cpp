@@ -92,6 +92,15 @@ std::vector<fs::path> noted_input_files() {
   return out;
 }
 
+bool same_file(const fs::path& a, const fs::path& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  std::error_code ec;
+  const fs::path normal = fs::weakly_canonical(a, ec);
+  return !normal.empty() && normal == fs::weakly_canonical(b, ec);
+}
+
 void refuse_overwriting_inputs(const fs::path& output, std::initializer_list<fs::path> inputs,
                                std::string_view option) {
   const std::string name =
@@ -101,20 +110,10 @@ void refuse_overwriting_inputs(const fs::path& output, std::initializer_list<fs:
                                           "(inputs are never overwritten)",
                                           input.string()));
   };
+  for (const fs::path& input : inputs)
+    if (!input.empty() && same_file(output, input)) refuse(input);
   struct stat out {};
-  const bool exists = ::stat(output.c_str(), &out) == 0;
-  std::error_code ec;
-  const fs::path normal_output = fs::weakly_canonical(output, ec);
-  for (const fs::path& input : inputs) {
-    if (input.empty()) continue;
-    struct stat in {};
-    const bool same =
-        exists && ::stat(input.c_str(), &in) == 0
-            ? in.st_dev == out.st_dev && in.st_ino == out.st_ino
-            : !normal_output.empty() && normal_output == fs::weakly_canonical(input, ec);
-    if (same) refuse(input);
-  }
-  if (!exists) return;  // every noted input exists: it was read
+  if (::stat(output.c_str(), &out) != 0) return;  // every noted input exists: it was read
   const std::lock_guard lock(g_mutex);
   for (const NotedFile& n : g_noted) {
     if (n.device == out.st_dev && n.inode == out.st_ino) refuse(n.path);

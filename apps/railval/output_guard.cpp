@@ -9,17 +9,8 @@
 #include "railval/acquisition/input_files.hpp"
 
 namespace railval::app {
-namespace {
 
 namespace fs = std::filesystem;
-
-bool same_path(const fs::path& a, const fs::path& b) {
-  std::error_code ec;
-  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
-}
-
-}  // namespace
 
 void check_outputs(std::initializer_list<OutputPath> outputs,
                    std::initializer_list<fs::path> inputs) {
@@ -28,7 +19,7 @@ void check_outputs(std::initializer_list<OutputPath> outputs,
     acquisition::check_output_path(o->path, o->option);
     acquisition::refuse_overwriting_inputs(o->path, inputs, o->option);
     for (auto other = outputs.begin(); other != o; ++other) {
-      if (!other->path.empty() && same_path(o->path, other->path)) {
+      if (!other->path.empty() && acquisition::same_file(o->path, other->path)) {
         throw_input_error({fmt::format("{} {}", o->option, o->path.string())},
                           fmt::format("expected a path other than the output of {} '{}'",
                                       other->option, other->path.string()));

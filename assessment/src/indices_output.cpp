@@ -104,14 +104,6 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
-// Same file: the same inode when both exist, else the same normalised path.
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
-}
-
 }  // namespace
 
 std::vector<VehicleSummaryRow> vehicle_summary(const AssessmentResult& result) {
@@ -191,7 +183,7 @@ void write_outputs(const AssessmentResult& result, const std::filesystem::path& 
     acquisition::refuse_overwriting_inputs(
         *by_vehicle_csv, {std::filesystem::path(result.source_name), sections, profile});
     for (const std::filesystem::path& other : {indices_csv, settings_path_for(indices_csv)}) {
-      if (same_file(*by_vehicle_csv, other)) {
+      if (acquisition::same_file(*by_vehicle_csv, other)) {
         throw_input_error({.file = by_vehicle_csv->string()},
                           fmt::format("expected a per-vehicle summary path other than the "
                                       "output '{}'",

@@ -37,6 +37,10 @@ void note_input_file(const std::filesystem::path& file);
 // The inputs noted so far in this process, as they were named when read.
 std::vector<std::filesystem::path> noted_input_files();
 
+// Whether a and b name one file: the same device and inode when both exist,
+// else the same normalised path (a file not yet written).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
 // Throws InputError when `output` is the same file as an input of this run:
 // one noted so far, or one of `inputs` (named on the command line, not yet
 // read). Files that both exist compare by device and inode, others by their
