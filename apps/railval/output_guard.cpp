@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <system_error>
 
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/input_error.hpp"
