@@ -26,7 +26,7 @@ add_library(railval_test_allocation_counter OBJECT support/allocation_counter.cp
 target_include_directories(railval_test_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(railval_test_allocation_counter PRIVATE railval_build_flags)
 
-foreach(suite acquisition calibration assessment datasets simulation apps)
+foreach(suite acquisition calibration assessment datasets simulation validation reports apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
