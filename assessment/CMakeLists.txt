@@ -5,6 +5,7 @@ railval_add_module(assessment
     src/filters.cpp
     src/indices_output.cpp
     src/percentile.cpp
+    src/record_assessment.cpp
     src/safety_indices.cpp
     src/sections.cpp
     src/sliding_window.cpp

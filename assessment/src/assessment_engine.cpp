@@ -388,6 +388,20 @@ void AssessmentEngine::consume_ready() {
   if (ready > 0) consume(ready);
 }
 
+void AssessmentEngine::notify(std::span<const double> time, std::span<const double> distance,
+                              const std::vector<std::vector<double>>& values) {
+  if (observed_names_.size() != series_.size()) {
+    observed_names_.clear();
+    for (const SeriesSpec& spec : series_)
+      observed_names_.push_back({spec.item, spec.index, spec.unit});
+  }
+  observer_->on_index_series({.position = observed_position_,
+                              .names = observed_names_,
+                              .time_s = time,
+                              .distance_m = distance,
+                              .values = values});
+}
+
 void AssessmentEngine::consume(std::size_t rows) {
   const StandardProfile& profile = *profile_;
   const ForceProcessing& f = profile.forces;
@@ -437,6 +451,7 @@ void AssessmentEngine::consume(std::size_t rows) {
                                             result_.running_direction));
       }
     }
+    if (observer_ != nullptr) notify(time, dist, values);
     values_scratch_.resize(series_.size());
     for (std::size_t i = 0; i < rows; ++i) {
       for (std::size_t s = 0; s < series_.size(); ++s) values_scratch_[s] = values[s][i];

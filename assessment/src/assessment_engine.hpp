@@ -24,6 +24,7 @@
 #include "index_accumulators.hpp"
 #include "railval/acquisition/record.hpp"
 #include "railval/assessment/assess.hpp"
+#include "railval/assessment/record_assessment.hpp"
 #include "railval/assessment/filters.hpp"
 #include "railval/assessment/sections.hpp"
 #include "railval/assessment/sperling.hpp"
@@ -105,7 +106,11 @@ struct SperlingChannel {
   std::vector<SperlingAccumulator> best;  // per slot
 };
 
-// The streaming engine behind assess_record() and assess_file().
+// The options validated before the record is read: a static axle load of 0
+// may still come from a train record's attributes.
+std::string validate_before_record(const AssessOptions& options);
+
+// The streaming engine behind RecordAssessment (one per judged vehicle).
 class AssessmentEngine {
  public:
   AssessmentEngine(const acquisition::RecordHeader& header, const AssessOptions& options,
@@ -114,8 +119,15 @@ class AssessmentEngine {
   // rows of every record column (columns[c] for channel c).
   void push(std::span<const std::span<const double>> columns, std::size_t rows);
   AssessmentResult finish();
+  // The force index series go to `observer` block by block (vehicle `position`).
+  void observe(SeriesObserver* observer, int position) {
+    observer_ = observer;
+    observed_position_ = position;
+  }
 
  private:
+  void notify(std::span<const double> time, std::span<const double> distance,
+              const std::vector<std::vector<double>>& values);
   std::size_t slots() const { return std::max<std::size_t>(1, result_.sections.size()); }
   bool in_slot(std::size_t slot, double position) const {
     return result_.sections.empty() || result_.sections[slot].contains(position);
@@ -188,6 +200,10 @@ class AssessmentEngine {
     std::vector<std::size_t> valid;
   } sl_;
   std::vector<double> point_scratch_;
+
+  SeriesObserver* observer_ = nullptr;
+  int observed_position_ = 0;
+  std::vector<IndexSeriesName> observed_names_;  // series_' names, made at the first block
 
   // Sperling.
   std::vector<SperlingChannel> sperling_;

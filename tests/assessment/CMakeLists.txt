@@ -4,6 +4,7 @@ railval_add_test(assessment_tests
     filters_test.cpp
     indices_output_test.cpp
     percentile_test.cpp
+    record_assessment_test.cpp
     safety_indices_test.cpp
     sections_test.cpp
     sliding_window_test.cpp
