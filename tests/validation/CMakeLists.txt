@@ -1,0 +1,26 @@
+# validation: one *_test.cpp per source file of validation/src.
+railval_add_test(validation_tests
+  SOURCES
+    task_executor_test.cpp
+  DEPS railval::validation)
+
+# The executor across processes: a probe program that the MPI suite runs
+# plainly and under mpirun (MPIEXEC_EXECUTABLE, found by FindMPI), comparing
+# the root's files. Its own executable so that its tests carry the label
+# `mpi`, which the sanitizer test preset leaves out (OpenMPI's allocations
+# still held at exit read as leaks; see validation/docs_execution.md).
+find_package(MPI REQUIRED COMPONENTS CXX)
+if(NOT MPIEXEC_EXECUTABLE)
+  message(FATAL_ERROR "mpirun not found (MPIEXEC_EXECUTABLE): install openmpi-bin")
+endif()
+add_executable(mpi_executor_probe mpi_executor_probe.cpp)
+target_link_libraries(mpi_executor_probe PRIVATE railval::validation fmt::fmt railval_build_flags)
+
+add_executable(validation_mpi_tests mpi_executor_test.cpp)
+target_link_libraries(validation_mpi_tests PRIVATE fmt::fmt GTest::gtest GTest::gtest_main
+  railval_build_flags)
+target_compile_definitions(validation_mpi_tests PRIVATE
+  RAILVAL_MPI_PROBE="$<TARGET_FILE:mpi_executor_probe>" RAILVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(validation_mpi_tests mpi_executor_probe)
+gtest_discover_tests(validation_mpi_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES ENVIRONMENT "RAILVAL_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp" LABELS mpi TIMEOUT 300)
