@@ -4,6 +4,12 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 
 railval_add_module(validation
   SOURCES
+    src/campaign.cpp
+    src/campaign_runner.cpp
+    src/mpi_broadcast.cpp
     src/mpi_executor.cpp
+    src/positions.cpp
+    src/run_stamp.cpp
     src/task_executor.cpp
-  DEPS railval::acquisition fmt::fmt Threads::Threads MPI::MPI_CXX)
+  DEPS railval::assessment railval::simulation railval::acquisition tomlplusplus::tomlplusplus
+    fmt::fmt Threads::Threads MPI::MPI_CXX)

@@ -24,16 +24,24 @@ struct NotedFile {
 
 // Readers may run on several threads (contact tables are built in parallel).
 std::atomic<bool> g_noting{false};
+std::atomic<bool> g_capturing{false};
 std::mutex g_mutex;
 std::vector<NotedFile> g_noted;
+std::vector<NotedFile> g_captured;  // while an InputCapture lives
+std::mutex g_capture_turn;          // held by the living InputCapture
 
-void note(const fs::path& file, const struct stat& info) {
-  if (!g_noting.load()) return;
-  const std::lock_guard lock(g_mutex);
-  for (const NotedFile& n : g_noted) {
+void add_once(std::vector<NotedFile>& list, const fs::path& file, const struct stat& info) {
+  for (const NotedFile& n : list) {
     if (n.device == info.st_dev && n.inode == info.st_ino) return;
   }
-  g_noted.push_back({file, info.st_dev, info.st_ino});
+  list.push_back({file, info.st_dev, info.st_ino});
+}
+
+void note(const fs::path& file, const struct stat& info) {
+  if (!g_noting.load() && !g_capturing.load()) return;
+  const std::lock_guard lock(g_mutex);
+  if (g_noting.load()) add_once(g_noted, file, info);
+  if (g_capturing.load()) add_once(g_captured, file, info);
 }
 
 [[noreturn]] void refuse_open(const fs::path& file, std::string_view what, int error) {
@@ -89,6 +97,25 @@ std::vector<fs::path> noted_input_files() {
   const std::lock_guard lock(g_mutex);
   std::vector<fs::path> out;
   for (const NotedFile& n : g_noted) out.push_back(n.path);
+  return out;
+}
+
+InputCapture::InputCapture() : turn_(g_capture_turn) {
+  const std::lock_guard lock(g_mutex);
+  g_captured.clear();
+  g_capturing.store(true);
+}
+
+InputCapture::~InputCapture() {
+  const std::lock_guard lock(g_mutex);
+  g_capturing.store(false);
+  g_captured.clear();
+}
+
+std::vector<fs::path> InputCapture::files() const {
+  const std::lock_guard lock(g_mutex);
+  std::vector<fs::path> out;
+  for (const NotedFile& n : g_captured) out.push_back(n.path);
   return out;
 }
 

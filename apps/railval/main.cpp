@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   railval::app::add_contact_command(app);
   railval::app::add_simulate_command(app);
   railval::app::add_critical_speed_command(app);
+  railval::app::add_campaign_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

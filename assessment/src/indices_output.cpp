@@ -107,6 +107,11 @@ std::string csv_field(const std::string& text) {
 }  // namespace
 
 std::vector<VehicleSummaryRow> vehicle_summary(const AssessmentResult& result) {
+  return vehicle_summary(result, {});
+}
+
+std::vector<VehicleSummaryRow> vehicle_summary(
+    const AssessmentResult& result, const std::function<bool(const IndexRow&)>& include) {
   std::vector<VehicleSummaryRow> out;
   for (const VehicleResult& v : result.vehicles) {
     // Indices in the order they first occur in the vehicle's rows (that of INDICES.csv).
@@ -123,11 +128,12 @@ std::vector<VehicleSummaryRow> vehicle_summary(const AssessmentResult& result) {
       bool any_fail = false;
       for (std::size_t r = v.first_row; r < v.end_row; ++r) {
         const IndexRow& row = result.rows[r];
-        if (row.index != index) continue;
+        if (row.index != index || (include && !include(row))) continue;
         if (!first) first = &row;
         any_fail = any_fail || row.verdict == "fail";
         if (!std::isnan(row.value) && (!largest || row.value > largest->value)) largest = &row;
       }
+      if (first == nullptr) continue;  // every row of the index left out
       VehicleSummaryRow s;
       s.vehicle = v.type;
       s.position = v.position;

@@ -1,8 +1,10 @@
 # validation: one *_test.cpp per source file of validation/src.
 railval_add_test(validation_tests
   SOURCES
+    campaign_test.cpp
     task_executor_test.cpp
   DEPS railval::validation)
+target_compile_definitions(validation_tests PRIVATE RAILVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The executor across processes: a probe program that the MPI suite runs
 # plainly and under mpirun (MPIEXEC_EXECUTABLE, found by FindMPI), comparing

@@ -336,7 +336,13 @@ TrackSupport read_track_support(const TomlTableReader& t) {
 
 SimulationCase read_simulation_case(const std::filesystem::path& file,
                                     const std::filesystem::path& library_dir) {
-  const toml::table document = acquisition::parse_toml_file(file, "simulation case");
+  return read_simulation_case(acquisition::parse_toml_file(file, "simulation case"), file,
+                              library_dir);
+}
+
+SimulationCase read_simulation_case(const toml::table& document,
+                                    const std::filesystem::path& file,
+                                    const std::filesystem::path& library_dir) {
   const TomlTableReader top(document, file.string(), "");
   top.only({"title", "vehicle", "formation", "contact", "track_support", "run", "speed", "line",
             "irregularities", "record", "external_force", "vehicle_override", "operation"});

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,6 +37,23 @@ void note_input_file(const std::filesystem::path& file);
 
 // The inputs noted so far in this process, as they were named when read.
 std::vector<std::filesystem::path> noted_input_files();
+
+// Collects every input opened, on any thread, while it lives: what one
+// stage reads (a campaign run's case, vehicle files, profiles), for its
+// fingerprint. One capture at a time in a process: a second one waits for
+// the first to end, so stages that capture take turns.
+class InputCapture {
+ public:
+  InputCapture();
+  ~InputCapture();
+  InputCapture(const InputCapture&) = delete;
+  InputCapture& operator=(const InputCapture&) = delete;
+  // The files opened so far, as their readers named them, each once.
+  std::vector<std::filesystem::path> files() const;
+
+ private:
+  std::lock_guard<std::mutex> turn_;
+};
 
 // Whether a and b name one file: the same device and inode when both exist,
 // else the same normalised path (a file not yet written).

@@ -84,6 +84,7 @@ class TomlTableReader {
 
   std::string key(std::string_view k) const { return fmt::format("{}{}", prefix_, k); }
   const std::string& prefix() const { return prefix_; }
+  const toml::table& raw() const { return table_; }  // the table read
   bool has(std::string_view k) const { return table_.get(k) != nullptr; }
   // The line of key k's value, else of the table (for checks made later).
   std::int64_t line_of(std::string_view k) const {

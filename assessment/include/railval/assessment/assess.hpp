@@ -21,6 +21,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -157,6 +158,10 @@ void write_indices(const AssessmentResult& result, const std::filesystem::path& 
 // One row per vehicle and index, vehicles in position order, indices in the
 // order of INDICES.csv (docs/formats.md).
 std::vector<VehicleSummaryRow> vehicle_summary(const AssessmentResult& result);
+// The same over the rows `include` accepts (a campaign line's judged
+// sections); an index with no such row is left out.
+std::vector<VehicleSummaryRow> vehicle_summary(const AssessmentResult& result,
+                                               const std::function<bool(const IndexRow&)>& include);
 // The per-vehicle summary as CSV text, header included.
 std::string vehicle_summary_csv(const AssessmentResult& result);
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "railval/simulation/track/design_line.hpp"
 #include "railval/simulation/track/irregularities.hpp"
 #include "railval/simulation/train/formation.hpp"
@@ -59,6 +61,11 @@ struct SimulationCase {
 // Reads a case; the vehicle name is looked up in `library_dir` (a
 // formation's names when the case is prepared).
 SimulationCase read_simulation_case(const std::filesystem::path& file,
+                                    const std::filesystem::path& library_dir);
+// The same from a parsed document (a campaign composes one per run from a
+// base case); `file` names it in messages and anchors its relative paths.
+SimulationCase read_simulation_case(const toml::table& document,
+                                    const std::filesystem::path& file,
                                     const std::filesystem::path& library_dir);
 
 // The FRA irregularities' coverage of the run: from 30 m behind the rear

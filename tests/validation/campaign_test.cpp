@@ -1,0 +1,206 @@
+// Campaign files (campaign.hpp): the product of the lists, each run's case
+// as the campaign composes it, the run definitions a resume compares, and
+// bad campaigns refused with file, line and key.
+
+#include "railval/validation/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "railval/acquisition/input_error.hpp"
+#include "railval/validation/run_stamp.hpp"
+
+namespace railval::validation {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = RAILVAL_SOURCE_DIR;
+const fs::path kLibrary = kSource / "datasets" / "vehicles";
+const fs::path kCampaigns = kSource / "datasets" / "campaigns";
+
+fs::path scratch(const std::string& name) {
+  const char* base = std::getenv("RAILVAL_TEST_TMP");
+  const fs::path dir = fs::path(base ? base : "/tmp") / ("campaign_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A campaign file beside a copy of the demo line case.
+fs::path write_campaign(const std::string& name, const std::string& text) {
+  const fs::path dir = scratch(name);
+  fs::copy_file(kSource / "datasets/cases/demo_short_r600.toml", dir / "line.toml");
+  std::ofstream(dir / "c.toml") << text;
+  return dir / "c.toml";
+}
+
+const std::string kGroups = R"(
+[[group]]
+name = "a"
+formation = "HXD3 + 2*C70-loaded"
+[[group]]
+name = "b"
+formation = "HXD3 + 2*C70-empty"
+[[mode]]
+name = "traction"
+operation = { mode = "traction" }
+[[mode]]
+name = "emergency"
+operation = { mode = "emergency" }
+apply_at_m = 300.0
+[[line]]
+name = "r600"
+case = "line.toml"
+run_distance_m = 420.0
+)";
+
+std::string refusal(const fs::path& file) {
+  try {
+    read_campaign(file, kLibrary);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(Campaign, ProductOfTheLists) {
+  const Campaign c = read_campaign(write_campaign("product", kGroups + R"(
+speeds_kmh = [80, 90]
+seeds = [1, 2]
+)"), kLibrary);
+  // 2 groups x 2 modes x 2 speeds x 1 line x 2 seeds, groups outermost.
+  ASSERT_EQ(c.runs.size(), 16u);
+  EXPECT_EQ(c.runs.front().id, "a-traction-80kmh-r600-s1");
+  EXPECT_EQ(c.runs[1].id, "a-traction-80kmh-r600-s2");
+  EXPECT_EQ(c.runs.back().id, "b-emergency-90kmh-r600-s2");
+  for (std::size_t i = 0; i < c.runs.size(); ++i) EXPECT_EQ(c.runs[i].index, i);
+}
+
+// The composed case: the group's formation, the speed, the mode with its
+// application point turned into a time, the seed and the run length.
+TEST(Campaign, EachRunsCaseCarriesItsCoordinates) {
+  const Campaign c = read_campaign(write_campaign("case", kGroups + R"(
+speeds_kmh = [72]
+seeds = [7]
+)"), kLibrary);
+  const CampaignRun& run = c.runs[3];  // b, emergency, 72 km/h
+  ASSERT_EQ(run.id, "b-emergency-72kmh-r600-s7");
+  const simulation::SimulationCase s = campaign_case(c, run);
+  EXPECT_EQ(s.formation, "HXD3 + 2*C70-empty");
+  EXPECT_DOUBLE_EQ(s.speed.points.front().second, 20.0);  // 72 km/h in m/s
+  ASSERT_TRUE(s.run.operation.has_value());
+  EXPECT_EQ(s.run.operation->mode, simulation::train::DriverAction::kEmergency);
+  // (apply_at_m - start_m) / v = (300 - 120) / 20 s.
+  EXPECT_DOUBLE_EQ(s.run.operation->from_time, 9.0);
+  EXPECT_DOUBLE_EQ(s.run.duration, 420.0 / 20.0);
+  EXPECT_EQ(s.generation.seed, 7u);
+  // The line's segments make the sections, from 0 along the line.
+  const auto sections = campaign_sections(c, s);
+  ASSERT_EQ(sections.size(), 5u);
+  EXPECT_DOUBLE_EQ(sections[2].start_m, 360.0);
+  EXPECT_DOUBLE_EQ(sections[2].end_m, 610.0);
+  EXPECT_EQ(sections[2].kind, assessment::SectionKind::kCurve);
+  EXPECT_EQ(sections[2].label, "S3_curve_R600");
+}
+
+// A resume redoes a run only when its own definition changed: adding a
+// speed leaves the other runs' digests as they were; the run's speed does not.
+TEST(Campaign, RunDefinitionsChangeOnlyWithTheRun) {
+  const Campaign one = read_campaign(write_campaign("def1", kGroups + "speeds_kmh = [80]\n"), kLibrary);
+  const Campaign two = read_campaign(write_campaign("def2", kGroups + "speeds_kmh = [80, 85]\n"), kLibrary);
+  EXPECT_EQ(text_digest(run_definition(one, one.runs[0])),
+            text_digest(run_definition(two, two.runs[0])));
+  EXPECT_NE(text_digest(run_definition(two, two.runs[0])),
+            text_digest(run_definition(two, two.runs[1])));
+}
+
+TEST(Campaign, ExplicitListOfRuns) {
+  const Campaign c = read_campaign(write_campaign("list", kGroups + R"(
+runs = "list"
+[[run]]
+group = "b"
+mode = "traction"
+speed_kmh = 85
+line = "r600"
+)"), kLibrary);
+  ASSERT_EQ(c.runs.size(), 1u);
+  EXPECT_EQ(c.runs[0].id, "b-traction-85kmh-r600-s1");
+}
+
+TEST(Campaign, BadCampaignsAreRefusedWithLineAndKey) {
+  // An unknown group in a run list: the line of the key (the list's line 3 after kGroups).
+  const std::string unknown_group = refusal(write_campaign("unknown_group", kGroups + R"(
+runs = "list"
+[[run]]
+group = "c"
+mode = "traction"
+speed_kmh = 80
+line = "r600"
+)"));
+  EXPECT_NE(unknown_group.find("c.toml"), std::string::npos) << unknown_group;
+  EXPECT_NE(unknown_group.find("run[1].group"), std::string::npos) << unknown_group;
+  EXPECT_NE(unknown_group.find("unknown group 'c': expected one of a, b"), std::string::npos)
+      << unknown_group;
+  EXPECT_NE(unknown_group.find("row 25"), std::string::npos) << unknown_group;
+
+  const std::string unknown_mode = refusal(write_campaign("unknown_mode", kGroups + R"(
+runs = "list"
+[[run]]
+group = "a"
+mode = "coasting"
+speed_kmh = 80
+line = "r600"
+)"));
+  EXPECT_NE(unknown_mode.find("unknown mode 'coasting'"), std::string::npos) << unknown_mode;
+
+  std::string text = kGroups + "speeds_kmh = [80]\n";
+  text.replace(text.find("2*C70-loaded"), 12, "2*C80-loaded");
+  const std::string unknown_vehicle = refusal(write_campaign("unknown_vehicle", text));
+  EXPECT_NE(unknown_vehicle.find("group[1].formation"), std::string::npos) << unknown_vehicle;
+  EXPECT_NE(unknown_vehicle.find("C80-loaded"), std::string::npos) << unknown_vehicle;
+
+  const std::string outside = refusal(write_campaign(
+      "outside", kGroups + "speeds_kmh = [80]\n[record]\nvehicles = [0, 3]\n"));
+  EXPECT_NE(outside.find("recorded vehicle 3 is not in group a (positions 0 to 2)"),
+            std::string::npos)
+      << outside;
+
+  std::string behind = kGroups + "speeds_kmh = [80]\n";
+  behind.replace(behind.find("apply_at_m = 300.0"), 18, "apply_at_m = 50.0");
+  const std::string applied_behind = refusal(write_campaign("behind", behind));
+  EXPECT_NE(applied_behind.find("apply_at_m"), std::string::npos) << applied_behind;
+
+  const std::string duplicate = refusal(write_campaign(
+      "duplicate", kGroups + "[[group]]\nname = \"a\"\nformation = \"HXD3\"\nspeeds_kmh = [80]\n"));
+  EXPECT_NE(duplicate.find("duplicate group name 'a'"), std::string::npos) << duplicate;
+
+  const std::string no_speeds = refusal(write_campaign("no_speeds", kGroups));
+  EXPECT_NE(no_speeds.find("speeds_kmh"), std::string::npos) << no_speeds;
+
+  const std::string typo = refusal(write_campaign("typo", kGroups + "speed_kmh = [80]\n"));
+  EXPECT_NE(typo.find("unknown key"), std::string::npos) << typo;
+
+  // A mode the train's operation check refuses (from the case reader).
+  std::string bad_mode = kGroups + "speeds_kmh = [80]\n";
+  bad_mode.replace(bad_mode.find("{ mode = \"traction\" }"), 21, "{ mode = \"cruise\" }");
+  const std::string mode_refused = refusal(write_campaign("bad_mode", bad_mode));
+  EXPECT_NE(mode_refused.find("cruise"), std::string::npos) << mode_refused;
+}
+
+TEST(Campaign, ShippedCampaignsRead) {
+  const Campaign seed = read_campaign(kCampaigns / "seed001.toml", kLibrary);
+  EXPECT_EQ(seed.runs.size(), 4u * 3u * 3u * 2u);  // seed 001: groups x modes x speeds x lines
+  EXPECT_EQ(seed.groups[0].vehicles, 66u);
+  const Campaign demo = read_campaign(kCampaigns / "demo.toml", kLibrary);
+  EXPECT_EQ(demo.runs.size(), 4u);
+  const Campaign reduced = read_campaign(kCampaigns / "seed001_reduced.toml", kLibrary);
+  EXPECT_EQ(reduced.runs.size(), 4u);
+}
+
+}  // namespace
+}  // namespace railval::validation
