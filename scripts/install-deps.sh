@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libhdf5-dev libtomlplusplus-dev libfccp-dev libfast-float-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
   python3-pandas python3-numpy
 )
