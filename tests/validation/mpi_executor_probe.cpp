@@ -34,7 +34,8 @@ namespace {
 std::string payload_of(std::size_t task) {
   if (task % 7 == 3) throw std::runtime_error(fmt::format("task {}: deliberate failure", task));
   double sum = 0;
-  for (std::size_t k = 1; k <= 1000 + task; ++k) sum += 1.0 / (static_cast<double>(k) * static_cast<double>(k));
+  for (std::size_t k = 1; k <= 1000 + task; ++k)
+    sum += 1.0 / (static_cast<double>(k) * static_cast<double>(k));
   std::string payload = fmt::format("{:.17g}", sum);
   if (task == 5) {
     std::string big;
@@ -73,7 +74,8 @@ int run(int argc, char** argv) {
   const rv::ExecutionSummary summary = rv::execute_tasks(
       mpi, tasks, options, work, [&](const rv::TaskOutcome& o) { outcomes[o.task] = o; });
   if (!mpi.is_root()) return 0;
-  std::ofstream out(args.at("--out"), std::ios::binary), ranks(args.at("--ranks"), std::ios::binary);
+  std::ofstream out(args.at("--out"), std::ios::binary),
+      ranks(args.at("--ranks"), std::ios::binary);
   for (const auto& [task, o] : outcomes) {
     out << task << (o.ok ? " ok " + o.payload : " failed " + o.error) << "\n";
     ranks << task << " " << o.rank << "\n";

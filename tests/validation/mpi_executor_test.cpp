@@ -64,7 +64,8 @@ std::map<std::size_t, int> ranks_of(const fs::path& path) {
   std::istringstream in(slurp(path));
   std::size_t task = 0;
   int rank = 0;
-  while (in >> task >> rank) EXPECT_TRUE(out.emplace(task, rank).second) << "task " << task << " twice";
+  while (in >> task >> rank)
+    EXPECT_TRUE(out.emplace(task, rank).second) << "task " << task << " twice";
   return out;
 }
 
@@ -80,7 +81,8 @@ class MpiExecutorTest : public ::testing::Test {
   }
   std::string probe(const std::string& name, const std::string& extra) const {
     return fmt::format("'{}' --out '{}' --ranks '{}' {}", RAILVAL_MPI_PROBE,
-                       (dir_ / (name + ".txt")).string(), (dir_ / (name + ".ranks")).string(), extra);
+                       (dir_ / (name + ".txt")).string(), (dir_ / (name + ".ranks")).string(),
+                       extra);
   }
   fs::path dir_;
 };
@@ -114,9 +116,11 @@ TEST_F(MpiExecutorTest, TwoRanksWriteWhatOneProcessWrites) {
 TEST_F(MpiExecutorTest, FewerTasksThanRanksEndCleanly) {
   // 3 ranks with 1 task and with none: the idle ranks are told to stop.
   for (const int tasks : {1, 0}) {
-    const ProcessRun r = run(mpirun(3) + " " + probe(fmt::format("t{}", tasks), fmt::format("--tasks {}", tasks)));
+    const ProcessRun r =
+        run(mpirun(3) + " " + probe(fmt::format("t{}", tasks), fmt::format("--tasks {}", tasks)));
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_EQ(ranks_of(dir_ / fmt::format("t{}.ranks", tasks)).size(), static_cast<std::size_t>(tasks));
+    EXPECT_EQ(ranks_of(dir_ / fmt::format("t{}.ranks", tasks)).size(),
+              static_cast<std::size_t>(tasks));
   }
 }
 

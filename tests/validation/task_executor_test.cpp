@@ -94,9 +94,11 @@ TEST(ExecuteTasks, EveryTaskRunsOnceWithItsPayloadForOneToFourThreads) {
     std::map<std::size_t, rv::TaskOutcome> outcomes;
     rv::ExecutorOptions options;
     options.threads = threads;
-    const auto summary = rv::execute_tasks(session(), tasks, options, work, [&](const rv::TaskOutcome& o) {
-      EXPECT_TRUE(outcomes.emplace(o.task, o).second) << "task " << o.task << " delivered twice";
-    });
+    const auto summary =
+        rv::execute_tasks(session(), tasks, options, work, [&](const rv::TaskOutcome& o) {
+          EXPECT_TRUE(outcomes.emplace(o.task, o).second)
+              << "task " << o.task << " delivered twice";
+        });
     EXPECT_EQ(summary.tasks, tasks.size());
     EXPECT_EQ(summary.failed, 0u);
     EXPECT_EQ(summary.threads, threads);
@@ -154,7 +156,8 @@ TEST(ExecuteTasks, ProgressAndDoneArriveOnTheCallingThread) {
   const auto work = [&](std::size_t task, const std::function<void(double)>& progress) {
     progress(task == 2 ? 7.0 : 0.25);
     const auto start = std::chrono::steady_clock::now();
-    while (!seen[task].load() && std::chrono::steady_clock::now() - start < std::chrono::seconds(20))
+    while (!seen[task].load() &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(20))
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     return std::string("done");
   };
@@ -166,7 +169,8 @@ TEST(ExecuteTasks, ProgressAndDoneArriveOnTheCallingThread) {
       session(), {0, 1, 2, 3}, options, work,
       [&](const rv::TaskOutcome& o) {
         EXPECT_EQ(std::this_thread::get_id(), caller);
-        EXPECT_TRUE(seen[o.task].load()) << "the outcome of task " << o.task << " came before its progress";
+        EXPECT_TRUE(seen[o.task].load())
+            << "the outcome of task " << o.task << " came before its progress";
         ++done_calls;
       },
       [&](std::size_t task, double fraction) {

@@ -222,8 +222,8 @@ ExecutionSummary run_root(const MpiSession& mpi, const std::vector<std::size_t>&
             TaskOutcome lost;
             lost.task = task;
             lost.rank = status.MPI_SOURCE;
-            lost.error = "rank " + std::to_string(status.MPI_SOURCE) +
-                         " ended before finishing this task";
+            lost.error =
+                "rank " + std::to_string(status.MPI_SOURCE) + " ended before finishing this task";
             remote_progress.erase(task);
             deliver(lost);
           }
@@ -346,8 +346,8 @@ namespace detail {
 ExecutionSummary execute_tasks_mpi(const MpiSession& mpi, const std::vector<std::size_t>& tasks,
                                    const ExecutorOptions& options, const TaskWork& work,
                                    RootCallbacks& callbacks) {
-  ExecutionSummary summary =
-      mpi.is_root() ? run_root(mpi, tasks, options, work, callbacks) : run_worker(mpi, options, work);
+  ExecutionSummary summary = mpi.is_root() ? run_root(mpi, tasks, options, work, callbacks)
+                                           : run_worker(mpi, options, work);
   MpiAccess::set_exchanged(mpi);
   return summary;
 }

@@ -44,8 +44,10 @@ ExecutionSummary execute_local(const std::vector<std::size_t>& tasks,
     }
     if (in_flight == 0) break;
     // Sleep until an outcome or the next progress tick (no busy wait).
-    const auto since = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - last_progress);
-    pool.wait_for_outcome(std::max(std::chrono::milliseconds(1), detail::kProgressInterval - since));
+    const auto since =
+        std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - last_progress);
+    pool.wait_for_outcome(
+        std::max(std::chrono::milliseconds(1), detail::kProgressInterval - since));
     if (Clock::now() - last_progress >= detail::kProgressInterval) {
       for (const auto& [task, fraction] : pool.take_progress()) callbacks.progress(task, fraction);
       last_progress = Clock::now();
@@ -75,15 +77,16 @@ std::string ExecutorOptions::validate() const {
 std::string ExecutionSummary::brief() const {
   std::string s = fmt::format("{} task{}", tasks, tasks == 1 ? "" : "s");
   if (failed > 0) s += fmt::format(" ({} failed)", failed);
-  s += fmt::format(" on {} rank{} x {} thread{} in {:.1f} s", ranks, ranks == 1 ? "" : "s",
-                   threads, threads == 1 ? "" : "s", wall_s);
+  s += fmt::format(" on {} rank{} x {} thread{} in {:.1f} s", ranks, ranks == 1 ? "" : "s", threads,
+                   threads == 1 ? "" : "s", wall_s);
   if (not_started > 0) s += fmt::format("; stopped with {} not started", not_started);
   return s;
 }
 
 namespace detail {
 
-WorkerPool::WorkerPool(unsigned threads, const TaskWork& work, int rank) : work_(work), rank_(rank) {
+WorkerPool::WorkerPool(unsigned threads, const TaskWork& work, int rank)
+    : work_(work), rank_(rank) {
   try {
     for (unsigned k = 0; k < threads; ++k) threads_.emplace_back([this] { run_worker(); });
   } catch (...) {

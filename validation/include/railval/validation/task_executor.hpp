@@ -39,9 +39,9 @@ class MpiSession {
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
 
-  bool active() const { return active_; }    // MPI initialised (started by mpirun)
-  int rank() const { return rank_; }         // 0 when not active
-  int size() const { return size_; }         // 1 when not active
+  bool active() const { return active_; }      // MPI initialised (started by mpirun)
+  int rank() const { return rank_; }           // 0 when not active
+  int size() const { return size_; }           // 1 when not active
   bool is_root() const { return rank_ == 0; }  // the rank that writes outputs
 
  private:
