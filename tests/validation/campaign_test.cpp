@@ -31,11 +31,13 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-// A campaign file beside a copy of the demo line case.
-fs::path write_campaign(const std::string& name, const std::string& text) {
+// A campaign file beside a copy of the demo line case: top-level keys
+// `top`, then `tables` ([[group]], [[mode]], [[line]]), then `tail`.
+fs::path write_campaign(const std::string& name, const std::string& top,
+                        const std::string& tables, const std::string& tail = "") {
   const fs::path dir = scratch(name);
   fs::copy_file(kSource / "datasets/cases/demo_short_r600.toml", dir / "line.toml");
-  std::ofstream(dir / "c.toml") << text;
+  std::ofstream(dir / "c.toml") << top << tables << tail;
   return dir / "c.toml";
 }
 
@@ -69,10 +71,7 @@ std::string refusal(const fs::path& file) {
 }
 
 TEST(Campaign, ProductOfTheLists) {
-  const Campaign c = read_campaign(write_campaign("product", kGroups + R"(
-speeds_kmh = [80, 90]
-seeds = [1, 2]
-)"), kLibrary);
+  const Campaign c = read_campaign(write_campaign("product", "speeds_kmh = [80, 90]\nseeds = [1, 2]\n", kGroups), kLibrary);
   // 2 groups x 2 modes x 2 speeds x 1 line x 2 seeds, groups outermost.
   ASSERT_EQ(c.runs.size(), 16u);
   EXPECT_EQ(c.runs.front().id, "a-traction-80kmh-r600-s1");
@@ -84,10 +83,7 @@ seeds = [1, 2]
 // The composed case: the group's formation, the speed, the mode with its
 // application point turned into a time, the seed and the run length.
 TEST(Campaign, EachRunsCaseCarriesItsCoordinates) {
-  const Campaign c = read_campaign(write_campaign("case", kGroups + R"(
-speeds_kmh = [72]
-seeds = [7]
-)"), kLibrary);
+  const Campaign c = read_campaign(write_campaign("case", "speeds_kmh = [72]\nseeds = [7]\n", kGroups), kLibrary);
   const CampaignRun& run = c.runs[3];  // b, emergency, 72 km/h
   ASSERT_EQ(run.id, "b-emergency-72kmh-r600-s7");
   const simulation::SimulationCase s = campaign_case(c, run);
@@ -111,8 +107,8 @@ seeds = [7]
 // A resume redoes a run only when its own definition changed: adding a
 // speed leaves the other runs' digests as they were; the run's speed does not.
 TEST(Campaign, RunDefinitionsChangeOnlyWithTheRun) {
-  const Campaign one = read_campaign(write_campaign("def1", kGroups + "speeds_kmh = [80]\n"), kLibrary);
-  const Campaign two = read_campaign(write_campaign("def2", kGroups + "speeds_kmh = [80, 85]\n"), kLibrary);
+  const Campaign one = read_campaign(write_campaign("def1", "speeds_kmh = [80]\n", kGroups), kLibrary);
+  const Campaign two = read_campaign(write_campaign("def2", "speeds_kmh = [80, 85]\n", kGroups), kLibrary);
   EXPECT_EQ(text_digest(run_definition(one, one.runs[0])),
             text_digest(run_definition(two, two.runs[0])));
   EXPECT_NE(text_digest(run_definition(two, two.runs[0])),
@@ -120,8 +116,7 @@ TEST(Campaign, RunDefinitionsChangeOnlyWithTheRun) {
 }
 
 TEST(Campaign, ExplicitListOfRuns) {
-  const Campaign c = read_campaign(write_campaign("list", kGroups + R"(
-runs = "list"
+  const Campaign c = read_campaign(write_campaign("list", "runs = \"list\"\n", kGroups, R"(
 [[run]]
 group = "b"
 mode = "traction"
@@ -133,9 +128,8 @@ line = "r600"
 }
 
 TEST(Campaign, BadCampaignsAreRefusedWithLineAndKey) {
-  // An unknown group in a run list: the line of the key (the list's line 3 after kGroups).
-  const std::string unknown_group = refusal(write_campaign("unknown_group", kGroups + R"(
-runs = "list"
+  // An unknown group in a run list: the line of its key (line 22 of the file written).
+  const std::string unknown_group = refusal(write_campaign("unknown_group", "runs = \"list\"\n", kGroups, R"(
 [[run]]
 group = "c"
 mode = "traction"
@@ -146,10 +140,9 @@ line = "r600"
   EXPECT_NE(unknown_group.find("run[1].group"), std::string::npos) << unknown_group;
   EXPECT_NE(unknown_group.find("unknown group 'c': expected one of a, b"), std::string::npos)
       << unknown_group;
-  EXPECT_NE(unknown_group.find("row 25"), std::string::npos) << unknown_group;
+  EXPECT_NE(unknown_group.find("row 22"), std::string::npos) << unknown_group;
 
-  const std::string unknown_mode = refusal(write_campaign("unknown_mode", kGroups + R"(
-runs = "list"
+  const std::string unknown_mode = refusal(write_campaign("unknown_mode", "runs = \"list\"\n", kGroups, R"(
 [[run]]
 group = "a"
 mode = "coasting"
@@ -158,37 +151,37 @@ line = "r600"
 )"));
   EXPECT_NE(unknown_mode.find("unknown mode 'coasting'"), std::string::npos) << unknown_mode;
 
-  std::string text = kGroups + "speeds_kmh = [80]\n";
+  std::string text = kGroups;
   text.replace(text.find("2*C70-loaded"), 12, "2*C80-loaded");
-  const std::string unknown_vehicle = refusal(write_campaign("unknown_vehicle", text));
+  const std::string unknown_vehicle = refusal(write_campaign("unknown_vehicle", "speeds_kmh = [80]\n", text));
   EXPECT_NE(unknown_vehicle.find("group[1].formation"), std::string::npos) << unknown_vehicle;
   EXPECT_NE(unknown_vehicle.find("C80-loaded"), std::string::npos) << unknown_vehicle;
 
   const std::string outside = refusal(write_campaign(
-      "outside", kGroups + "speeds_kmh = [80]\n[record]\nvehicles = [0, 3]\n"));
+      "outside", "speeds_kmh = [80]\n", kGroups, "[record]\nvehicles = [0, 3]\n"));
   EXPECT_NE(outside.find("recorded vehicle 3 is not in group a (positions 0 to 2)"),
             std::string::npos)
       << outside;
 
-  std::string behind = kGroups + "speeds_kmh = [80]\n";
+  std::string behind = kGroups;
   behind.replace(behind.find("apply_at_m = 300.0"), 18, "apply_at_m = 50.0");
-  const std::string applied_behind = refusal(write_campaign("behind", behind));
+  const std::string applied_behind = refusal(write_campaign("behind", "speeds_kmh = [80]\n", behind));
   EXPECT_NE(applied_behind.find("apply_at_m"), std::string::npos) << applied_behind;
 
   const std::string duplicate = refusal(write_campaign(
-      "duplicate", kGroups + "[[group]]\nname = \"a\"\nformation = \"HXD3\"\nspeeds_kmh = [80]\n"));
+      "duplicate", "speeds_kmh = [80]\n", kGroups, "[[group]]\nname = \"a\"\nformation = \"HXD3\"\n"));
   EXPECT_NE(duplicate.find("duplicate group name 'a'"), std::string::npos) << duplicate;
 
-  const std::string no_speeds = refusal(write_campaign("no_speeds", kGroups));
+  const std::string no_speeds = refusal(write_campaign("no_speeds", "", kGroups));
   EXPECT_NE(no_speeds.find("speeds_kmh"), std::string::npos) << no_speeds;
 
-  const std::string typo = refusal(write_campaign("typo", kGroups + "speed_kmh = [80]\n"));
+  const std::string typo = refusal(write_campaign("typo", "speed_kmh = [80]\n", kGroups));
   EXPECT_NE(typo.find("unknown key"), std::string::npos) << typo;
 
   // A mode the train's operation check refuses (from the case reader).
-  std::string bad_mode = kGroups + "speeds_kmh = [80]\n";
+  std::string bad_mode = kGroups;
   bad_mode.replace(bad_mode.find("{ mode = \"traction\" }"), 21, "{ mode = \"cruise\" }");
-  const std::string mode_refused = refusal(write_campaign("bad_mode", bad_mode));
+  const std::string mode_refused = refusal(write_campaign("bad_mode", "speeds_kmh = [80]\n", bad_mode));
   EXPECT_NE(mode_refused.find("cruise"), std::string::npos) << mode_refused;
 }
 
