@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   python3-pandas python3-numpy
+  chromium  # the reports browser test opens a report headless (tests/reports)
 )
 
 missing=()
