@@ -11,6 +11,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
   python3-pandas python3-numpy
+  chromium  # the reports browser test opens a report headless (tests/reports)
 )
 
 missing=()
