@@ -21,7 +21,7 @@ add_library(railval_commands STATIC
   railval/campaign_command.cpp)
 target_link_libraries(railval_commands PUBLIC railval_cli_support CLI11::CLI11
   PRIVATE railval::calibration railval::assessment railval::datasets railval::simulation
-  railval::validation
+  railval::validation railval::reports
   railval_build_flags)
 # Where the commands find the bundled data when run from the build tree.
 target_compile_definitions(railval_commands PRIVATE RAILVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -20,10 +20,11 @@ endforeach()
 
 railval_add_module(reports
   SOURCES
+    src/campaign_report.cpp
     src/decimation.cpp
     src/html_escape.cpp
     src/html_report.cpp
     src/vega_specs.cpp
     ${railval_reports_generated}
-  DEPS railval::acquisition nlohmann_json::nlohmann_json fmt::fmt)
+  DEPS railval::acquisition railval::validation nlohmann_json::nlohmann_json fmt::fmt)
 target_include_directories(railval_reports PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

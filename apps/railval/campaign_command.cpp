@@ -13,6 +13,7 @@
 #include "railval/acquisition/input_error.hpp"
 #include "railval/commands.hpp"
 #include "railval/output_guard.hpp"
+#include "railval/reports/campaign_report.hpp"
 #include "railval/validation/campaign.hpp"
 #include "railval/validation/campaign_runner.hpp"
 #include "railval/validation/task_executor.hpp"
@@ -79,6 +80,10 @@ void run(const CampaignCli& cli) {
   for (const va::RunOutcome& r : summary.outcomes)
     if (r.state == va::RunOutcome::State::kFailed) fmt::print("failed: {}: {}\n", r.id, r.message);
   fmt::print("written: {} {}\n", (out / "positions.csv").string(), (out / "runs.csv").string());
+  if (!cli.report.empty()) {
+    reports::campaign_report(c, summary, o).write(cli.report);
+    fmt::print("report: {}\n", cli.report);
+  }
   if (!summary.ok())
     throw std::runtime_error(fmt::format("{} of {} runs failed (runs.csv); the others are kept, "
                                          "and a rerun redoes only the failed ones",
