@@ -4,6 +4,7 @@ railval_add_module(calibration
     src/calibration.cpp
     src/calibration_toml.cpp
     src/convert.cpp
+    src/strain_converter.cpp
     src/fit.cpp
     src/load_steps.cpp
   DEPS railval::acquisition Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt)
