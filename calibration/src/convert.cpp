@@ -40,7 +40,8 @@ ConvertSummary convert_record(const std::filesystem::path& in, const Calibration
     throw std::invalid_argument("convert_record: block_rows must be > 0");
   const std::string file = in.string();
   acq::refuse_overwriting_inputs(out, {in});
-  if (options.zero_from_s) check_zero_interval(options.zero_from_s->first, options.zero_from_s->second);
+  if (options.zero_from_s)
+    check_zero_interval(options.zero_from_s->first, options.zero_from_s->second);
   acq::ReadOptions read_options;
   read_options.strain_unit = options.strain_unit;
   read_options.block_rows = options.block_rows;

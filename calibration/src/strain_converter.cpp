@@ -194,9 +194,9 @@ void StrainConverter::set_offsets(std::span<const BridgeOffsets> offsets) {
       return o.channel_P == offsets_[k].channel_P && o.channel_Q == offsets_[k].channel_Q;
     });
     if (it == offsets.end()) {
-      throw std::invalid_argument(fmt::format(
-          "StrainConverter::set_offsets: expected offsets for {} / {}, got none",
-          offsets_[k].channel_P, offsets_[k].channel_Q));
+      throw std::invalid_argument(
+          fmt::format("StrainConverter::set_offsets: expected offsets for {} / {}, got none",
+                      offsets_[k].channel_P, offsets_[k].channel_Q));
     }
   }
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -342,15 +342,15 @@ void check_record(const acq::Record& r, const std::string& name) {
   for (std::size_t c = 0; c < channels.size(); ++c) {
     const auto& x = r.columns[c];
     if (x.size() != rows) {
-      throw_input_error({name, 0, channels[c].name},
-                        fmt::format("expected {} samples (as {}), got {}", rows,
-                                    acq::kTimeChannel, x.size()));
+      throw_input_error(
+          {name, 0, channels[c].name},
+          fmt::format("expected {} samples (as {}), got {}", rows, acq::kTimeChannel, x.size()));
     }
     for (std::size_t i = 0; i < rows; ++i) {
       if (!std::isfinite(x[i])) {
         throw_input_error({name, 0, channels[c].name},
-                          fmt::format("expected a finite number at sample {} (t = {} s), got {}",
-                                      i, r.columns[0][i], x[i]));
+                          fmt::format("expected a finite number at sample {} (t = {} s), got {}", i,
+                                      r.columns[0][i], x[i]));
       }
     }
   }
@@ -386,7 +386,8 @@ ConvertedRecord convert_strain_record(const acq::Record& strain, const Calibrati
   if (options.block_rows == 0)
     throw std::invalid_argument("convert_strain_record: block_rows must be > 0");
   const std::string source(name);
-  if (options.zero_from_s) check_zero_interval(options.zero_from_s->first, options.zero_from_s->second);
+  if (options.zero_from_s)
+    check_zero_interval(options.zero_from_s->first, options.zero_from_s->second);
   check_record(strain, source);
 
   StrainConverterOptions converter_options;

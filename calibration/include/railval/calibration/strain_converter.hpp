@@ -83,7 +83,7 @@ class StrainConverter {
     double eps_P0 = 0.0, eps_Q0 = 0.0;                  // [strain unit]
   };
   struct Pair {
-    std::size_t in_P = 0, in_Q = 0;      // input columns
+    std::size_t in_P = 0, in_Q = 0;       // input columns
     std::optional<std::size_t> in_angle;  // W<n>.angle_deg column, angle-dependent only
     std::vector<Inverse> inverses;        // one, or one per calibrated angle
     std::size_t out_P = 0, out_Q = 0;     // output columns
