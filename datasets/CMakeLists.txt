@@ -1,11 +1,13 @@
 # railval::datasets: the seeded synthetic test generator (library, used by the
-# railval demo, tests and benchmarks) and the railval_make_synthetic program.
+# railval demo, tests and benchmarks), with the strain field test of a force
+# record (strain_from_forces) and the railval_make_synthetic program.
 # Headers live under generator/include, so the target is defined here rather
 # than with railval_add_module (which expects datasets/include).
-add_library(railval_datasets generator/src/synthetic_test.cpp)
+add_library(railval_datasets generator/src/synthetic_test.cpp generator/src/strain_from_forces.cpp)
 add_library(railval::datasets ALIAS railval_datasets)
 target_include_directories(railval_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/generator/include)
-target_link_libraries(railval_datasets PUBLIC railval::acquisition PRIVATE railval_build_flags)
+# calibration: the in-memory load steps are calibration::LoadStep rows.
+target_link_libraries(railval_datasets PUBLIC railval::acquisition railval::calibration PRIVATE railval_build_flags)
 
 add_executable(railval_make_synthetic generator/apps/make_synthetic_main.cpp)
 target_link_libraries(railval_make_synthetic PRIVATE railval::datasets CLI11::CLI11 railval_build_flags)
