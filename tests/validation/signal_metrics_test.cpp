@@ -232,6 +232,22 @@ TEST(SignalMetrics, ShiftBeyondTheSearchRangeIsNotApplied) {
   EXPECT_NEAR(r.shift.shift, 5 * h, 1e-12);
 }
 
+// Tests that a shift cannot be estimated against a constant signal (no
+// correlation coefficient at any lag): reported with the reason, the
+// comparison itself still formed.
+TEST(SignalMetrics, ShiftOfAConstantSignalIsNotEstimated) {
+  const Sampled m = sample(wave, 0.0, 0.01, 201);
+  const Sampled c = sample([](double) { return 3.0; }, 0.0, 0.01, 201);
+  CompareOptions options;
+  options.max_shift = 0.1;
+  const ComparisonSummary r = compare_signals(m.view("test"), c.view("theory"), options);
+  EXPECT_TRUE(r.shift_estimated);
+  EXPECT_FALSE(r.shift.ok);
+  EXPECT_NE(r.shift.message.find("a signal is constant"), std::string::npos) << r.shift.message;
+  EXPECT_TRUE(r.ok) << r.message;  // not asked to align: the metrics stand
+  EXPECT_TRUE(std::isfinite(r.sprague_geers.phase));
+}
+
 // Tests the zero-signal guards: metrics that divide by a zero energy or
 // maximum are NaN with the reason, not a crash or an exception.
 TEST(SignalMetrics, ZeroSignalGivesNanWithAReason) {
