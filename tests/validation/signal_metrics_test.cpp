@@ -31,7 +31,9 @@ Sampled sample(const std::function<double(double)>& f, double x0, double h, std:
 }
 
 // A force-like test signal [kN]: mean, two harmonics, both signs.
-double wave(double t) { return 2.0 + 5.0 * std::sin(2 * kPi * 1.3 * t) + 1.5 * std::cos(2 * kPi * 4.1 * t); }
+double wave(double t) {
+  return 2.0 + 5.0 * std::sin(2 * kPi * 1.3 * t) + 1.5 * std::cos(2 * kPi * 4.1 * t);
+}
 
 std::string message_of(const std::function<void()>& f) {
   try {
@@ -265,8 +267,7 @@ TEST(SignalMetrics, ZeroSignalGivesNanWithAReason) {
 
   const ComparisonSummary swapped = compare_signals(c.view("test"), m.view("theory"));
   EXPECT_TRUE(std::isnan(swapped.sprague_geers.phase));
-  EXPECT_NE(swapped.message.find("computed signal is zero"), std::string::npos)
-      << swapped.message;
+  EXPECT_NE(swapped.message.find("computed signal is zero"), std::string::npos) << swapped.message;
   EXPECT_NEAR(swapped.rel_error_abs_max, -1.0, 1e-15);  // (0 - m)/|m|
 }
 
@@ -290,8 +291,7 @@ TEST(SignalMetrics, BadSignalsAreRefusedWithTheirName) {
       << refuse(nan_value);
   Sampled nan_x = good;
   nan_x.x[5] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(refuse(nan_x).find("abscissa at sample 5: expected a finite number"),
-            std::string::npos)
+  EXPECT_NE(refuse(nan_x).find("abscissa at sample 5: expected a finite number"), std::string::npos)
       << refuse(nan_x);
   const Sampled single = sample(wave, 0.0, 0.01, 1);
   EXPECT_NE(refuse(single).find("'theory Q_kN': expected at least 2 points, got 1"),
@@ -325,13 +325,15 @@ TEST(SignalMetrics, BadOptionsAreRefused) {
   o.align = true;
   EXPECT_NE(o.validate().find("align: expected max_shift > 0"), std::string::npos);
   const Sampled s = sample(wave, 0.0, 0.01, 11);
-  EXPECT_NE(message_of([&] { compare_signals(s.view("m"), s.view("c"), o); })
-                .find("compare options: align"),
+  EXPECT_NE(message_of([&] {
+              compare_signals(s.view("m"), s.view("c"), o);
+            }).find("compare options: align"),
             std::string::npos);
   o = {};
   o.grid_step = 1.0;  // longer than the 0.1 overlap
-  EXPECT_NE(message_of([&] { compare_signals(s.view("m"), s.view("c"), o); })
-                .find("expected at least one grid step 1"),
+  EXPECT_NE(message_of([&] {
+              compare_signals(s.view("m"), s.view("c"), o);
+            }).find("expected at least one grid step 1"),
             std::string::npos);
 }
 

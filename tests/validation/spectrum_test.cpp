@@ -161,8 +161,7 @@ TEST(Spectrum, WhiteNoiseLevelAndWelchVarianceReduction) {
   }
   const double mean = sum / static_cast<double>(count);
   EXPECT_NEAR(mean, level, 0.025 * level);
-  const double spread =
-      std::sqrt((sum_sq - sum * mean) / static_cast<double>(count - 1)) / mean;
+  const double spread = std::sqrt((sum_sq - sum * mean) / static_cast<double>(count - 1)) / mean;
   EXPECT_NEAR(spread, s_b, 0.3 * s_b);
 }
 
@@ -184,33 +183,36 @@ TEST(Spectrum, SegmentLengthFromTheResolution) {
 // Tests that unusable input is refused naming the signal and the figure.
 TEST(Spectrum, BadInputIsRefused) {
   const std::vector<double> x = white_noise(1.0, 200, 1);
-  EXPECT_NE(message_of([&] { welch_psd(x, 100.0, {}, "W2.R.P_kN"); })
-                .find("spectrum of 'W2.R.P_kN': expected at least 256 samples"),
+  EXPECT_NE(message_of([&] {
+              welch_psd(x, 100.0, {}, "W2.R.P_kN");
+            }).find("spectrum of 'W2.R.P_kN': expected at least 256 samples"),
             std::string::npos);
-  EXPECT_NE(message_of([&] { welch_psd(x, 0.0, {}, "a"); })
-                .find("sample rate: expected a finite number > 0 Hz, got 0"),
+  EXPECT_NE(message_of([&] {
+              welch_psd(x, 0.0, {}, "a");
+            }).find("sample rate: expected a finite number > 0 Hz, got 0"),
             std::string::npos);
   EXPECT_NE(message_of([&] { welch_psd(x, -5.0); }).find("got -5"), std::string::npos);
   std::vector<double> with_nan = x;
   with_nan[17] = std::numeric_limits<double>::quiet_NaN();
   WelchOptions small;
   small.segment_samples = 64;
-  EXPECT_NE(message_of([&] { welch_psd(with_nan, 100.0, small); })
-                .find("sample 17: expected a finite number, got nan"),
+  EXPECT_NE(message_of([&] {
+              welch_psd(with_nan, 100.0, small);
+            }).find("sample 17: expected a finite number, got nan"),
             std::string::npos);
   WelchOptions bad;
   bad.segment_samples = 100;
   EXPECT_NE(bad.validate().find("segment_samples: expected a power of two"), std::string::npos);
   bad = {};
   bad.resolution_Hz = 0;
-  EXPECT_NE(message_of([&] { welch_psd(x, 100.0, bad); })
-                .find("resolution_Hz: expected a finite number > 0, got 0"),
+  EXPECT_NE(message_of([&] {
+              welch_psd(x, 100.0, bad);
+            }).find("resolution_Hz: expected a finite number > 0, got 0"),
             std::string::npos);
   const Spectrum s = welch_psd(x, 100.0, small);
   EXPECT_NE(message_of([&] { band_power(s, 5.0, 2.0); }).find("expected 0 <= f1 <= f2"),
             std::string::npos);
-  EXPECT_NE(message_of([&] { band_power(s, -1.0, 2.0); }).find("got f1 -1 Hz"),
-            std::string::npos);
+  EXPECT_NE(message_of([&] { band_power(s, -1.0, 2.0); }).find("got f1 -1 Hz"), std::string::npos);
 }
 
 }  // namespace

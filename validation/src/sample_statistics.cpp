@@ -15,9 +15,9 @@ void RunningStatistics::add(double value) {
     return;
   }
   if (!std::isfinite(value)) {
-    throw std::invalid_argument(fmt::format(
-        "sample statistics: value {}: expected a finite value or NaN (missing), got {}",
-        count_ + missing_, value));
+    throw std::invalid_argument(
+        fmt::format("sample statistics: value {}: expected a finite value or NaN (missing), got {}",
+                    count_ + missing_, value));
   }
   ++count_;
   if (count_ == 1) {
@@ -50,8 +50,8 @@ SampleStatistics sample_statistics(std::span<const double> values) {
 }
 
 std::string SampleStatistics::brief() const {
-  std::string s = fmt::format("n {} mean {:.6g} s {:.6g} [{:.6g}, {:.6g}]", count, mean, std_dev,
-                              min, max);
+  std::string s =
+      fmt::format("n {} mean {:.6g} s {:.6g} [{:.6g}, {:.6g}]", count, mean, std_dev, min, max);
   if (missing > 0) s += fmt::format(" ({} missing)", missing);
   return s;
 }

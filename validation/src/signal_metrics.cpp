@@ -96,19 +96,19 @@ void check_signal(const SignalView& s) {
                     s.name, s.abscissa.size(), s.value.size()));
   }
   if (s.abscissa.size() < 2) {
-    throw std::invalid_argument(fmt::format(
-        "signal '{}': expected at least 2 points, got {}", s.name, s.abscissa.size()));
+    throw std::invalid_argument(
+        fmt::format("signal '{}': expected at least 2 points, got {}", s.name, s.abscissa.size()));
   }
   for (std::size_t i = 0; i < s.abscissa.size(); ++i) {
     if (!std::isfinite(s.abscissa[i])) {
-      throw std::invalid_argument(fmt::format(
-          "signal '{}': abscissa at sample {}: expected a finite number, got {}", s.name, i,
-          s.abscissa[i]));
+      throw std::invalid_argument(
+          fmt::format("signal '{}': abscissa at sample {}: expected a finite number, got {}",
+                      s.name, i, s.abscissa[i]));
     }
     if (!std::isfinite(s.value[i])) {
-      throw std::invalid_argument(fmt::format(
-          "signal '{}': value at sample {}: expected a finite number, got {}", s.name, i,
-          s.value[i]));
+      throw std::invalid_argument(
+          fmt::format("signal '{}': value at sample {}: expected a finite number, got {}", s.name,
+                      i, s.value[i]));
     }
     if (i > 0 && !(s.abscissa[i] > s.abscissa[i - 1])) {
       throw std::invalid_argument(fmt::format(
@@ -150,10 +150,10 @@ CommonGrid resample_on_overlap(const SignalView& measured, const SignalView& com
   const double lo = std::max(measured.abscissa.front(), computed.abscissa.front() - computed_shift);
   const double hi = std::min(measured.abscissa.back(), computed.abscissa.back() - computed_shift);
   if (!(hi > lo)) {
-    throw std::invalid_argument(fmt::format(
-        "no overlap: measured {}, computed {}{}: expected ranges that overlap",
-        format_range(measured, 0.0), format_range(computed, computed_shift),
-        computed_shift != 0 ? fmt::format(" (shifted by {})", computed_shift) : ""));
+    throw std::invalid_argument(
+        fmt::format("no overlap: measured {}, computed {}{}: expected ranges that overlap",
+                    format_range(measured, 0.0), format_range(computed, computed_shift),
+                    computed_shift != 0 ? fmt::format(" (shifted by {})", computed_shift) : ""));
   }
   const double length = hi - lo;
   std::size_t n = 0;
@@ -178,16 +178,15 @@ CommonGrid resample_on_overlap(const SignalView& measured, const SignalView& com
     };
     const double finest = std::min(spacing(measured), spacing(computed));
     const double steps = std::ceil(length / finest - 1e-9);
-    n = steps >= static_cast<double>(kMaxGridPoints) ? kMaxGridPoints + 1
-                                                     : std::max<std::size_t>(
-                                                           static_cast<std::size_t>(steps), 1) +
-                                                           1;
+    n = steps >= static_cast<double>(kMaxGridPoints)
+            ? kMaxGridPoints + 1
+            : std::max<std::size_t>(static_cast<std::size_t>(steps), 1) + 1;
     step = length / static_cast<double>(n - 1);
   }
   if (n > kMaxGridPoints) {
-    throw std::invalid_argument(fmt::format(
-        "grid over [{}, {}]: expected at most {} points, got {} (grid_step too fine?)", lo, hi,
-        kMaxGridPoints, n));
+    throw std::invalid_argument(
+        fmt::format("grid over [{}, {}]: expected at most {} points, got {} (grid_step too fine?)",
+                    lo, hi, kMaxGridPoints, n));
   }
   CommonGrid grid;
   grid.start = lo;
@@ -211,8 +210,7 @@ ShiftEstimate estimate_shift(std::span<const double> measured, std::span<const d
   ShiftEstimate out;
   const std::size_t n = measured.size();
   const double lag_limit = std::floor(max_shift / step + 1e-9);
-  const auto max_lag = static_cast<std::ptrdiff_t>(
-      std::min(lag_limit, static_cast<double>(n / 2)));
+  const auto max_lag = static_cast<std::ptrdiff_t>(std::min(lag_limit, static_cast<double>(n / 2)));
   if (max_lag < 1) {
     out.message = fmt::format("max_shift {} is below one grid step {} (or the grid has < 2 points)",
                               max_shift, step);
@@ -264,7 +262,8 @@ ShiftEstimate estimate_shift(std::span<const double> measured, std::span<const d
     const double a = sm[m_hi] - sm[m_lo], b = sc[c_hi] - sc[c_lo];
     const double var_m = smm[m_hi] - smm[m_lo] - a * a / count;
     const double var_c = scc[c_hi] - scc[c_lo] - b * b / count;
-    const double product = r[static_cast<std::size_t>(k >= 0 ? k : static_cast<std::ptrdiff_t>(fft_size) + k)];
+    const double product =
+        r[static_cast<std::size_t>(k >= 0 ? k : static_cast<std::ptrdiff_t>(fft_size) + k)];
     if (!(var_m > 0) || !(var_c > 0)) return kNaN;
     return (product - a * b / count) / std::sqrt(var_m * var_c);
   };

@@ -43,17 +43,18 @@ double Spectrum::total_power() const {
 
 std::string Spectrum::brief() const {
   const auto peak = std::max_element(psd.begin(), psd.end());
-  return fmt::format("Welch PSD: {} segments of {} samples, df {:.4g} Hz, power {:.6g}, peak at {:.4g} Hz",
-                     segments, segment_samples, resolution_Hz, total_power(),
-                     peak == psd.end() ? 0.0 : frequency_Hz[static_cast<std::size_t>(peak - psd.begin())]);
+  return fmt::format(
+      "Welch PSD: {} segments of {} samples, df {:.4g} Hz, power {:.6g}, peak at {:.4g} Hz",
+      segments, segment_samples, resolution_Hz, total_power(),
+      peak == psd.end() ? 0.0 : frequency_Hz[static_cast<std::size_t>(peak - psd.begin())]);
 }
 
 Spectrum welch_psd(std::span<const double> samples, double sample_rate_Hz,
                    const WelchOptions& options, std::string_view name) {
   if (!(sample_rate_Hz > 0) || !std::isfinite(sample_rate_Hz)) {
-    throw std::invalid_argument(fmt::format(
-        "spectrum of '{}': sample rate: expected a finite number > 0 Hz, got {}", name,
-        sample_rate_Hz));
+    throw std::invalid_argument(
+        fmt::format("spectrum of '{}': sample rate: expected a finite number > 0 Hz, got {}", name,
+                    sample_rate_Hz));
   }
   if (const std::string bad = options.validate(); !bad.empty()) {
     throw std::invalid_argument(fmt::format("spectrum of '{}': {}", name, bad));
@@ -89,7 +90,7 @@ Spectrum welch_psd(std::span<const double> samples, double sample_rate_Hz,
   double window_power = 0;  // sum w²
   for (std::size_t n = 0; n < length; ++n) {
     window[n] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(n) /
-                                      static_cast<double>(length));
+                                     static_cast<double>(length));
     window_power += window[n] * window[n];
   }
 

@@ -12,10 +12,10 @@
 namespace railval::validation {
 
 struct SampleStatistics {
-  std::size_t count = 0;    // values used
-  std::size_t missing = 0;  // NaN values passed (a figure not formed in a run), not used
-  double mean = 0.0;        // NaN when count is 0
-  double std_dev = 0.0;     // sample standard deviation (divisor n - 1); NaN when count < 2
+  std::size_t count = 0;        // values used
+  std::size_t missing = 0;      // NaN values passed (a figure not formed in a run), not used
+  double mean = 0.0;            // NaN when count is 0
+  double std_dev = 0.0;         // sample standard deviation (divisor n - 1); NaN when count < 2
   double min = 0.0, max = 0.0;  // NaN when count is 0
 
   // One line: "n 5 mean 12.3 s 0.45 [11.8, 12.9]" (plus "2 missing").

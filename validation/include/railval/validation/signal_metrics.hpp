@@ -73,8 +73,8 @@ CommonGrid resample_on_overlap(const SignalView& measured, const SignalView& com
 
 struct ShiftEstimate {
   bool ok = false;
-  std::string message;       // why not ok (constant signal, peak at the limit, ...)
-  double shift = 0.0;        // [abscissa unit] computed(x) ≈ measured(x - shift): > 0, computed late
+  std::string message;  // why not ok (constant signal, peak at the limit, ...)
+  double shift = 0.0;   // [abscissa unit] computed(x) ≈ measured(x - shift): > 0, computed late
   double correlation = 0.0;  // correlation coefficient at the best whole-sample lag
   bool at_limit = false;     // the peak lies at ±max lag: the true shift may be larger
 };
@@ -96,7 +96,7 @@ ShiftEstimate estimate_shift(std::span<const double> measured, std::span<const d
 // the arccos argument alone gives P ≈ 5e-9 for identical signals).
 struct SpragueGeers {
   bool ok = false;
-  std::string message;  // why M, P, C are NaN (a signal that is zero throughout)
+  std::string message;       // why M, P, C are NaN (a signal that is zero throughout)
   double magnitude = 0.0;    // M [-]
   double phase = 0.0;        // P [-], in [0, 1]
   double combined = 0.0;     // C [-]
@@ -114,8 +114,8 @@ struct Extremes {
 };
 
 struct ComparisonSummary {
-  bool ok = false;       // every metric below is a number
-  std::string message;   // empty when ok; else each metric that is NaN and why
+  bool ok = false;      // every metric below is a number
+  std::string message;  // empty when ok; else each metric that is NaN and why
 
   // The common grid over the overlap [abscissa unit].
   double grid_start = 0.0, grid_step = 0.0;

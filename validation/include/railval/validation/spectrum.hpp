@@ -24,15 +24,16 @@ struct WelchOptions {
   // resolution_Hz is not used).
   std::size_t segment_samples = 0;
 
-  // Empty when usable; else what is wrong ("segment_samples: expected a power of two >= 8, got 100").
+  // Empty when usable; else what is wrong
+  // ("segment_samples: expected a power of two in [8, 67108864], got 100").
   std::string validate() const;
 };
 
 struct Spectrum {
   double sample_rate_Hz = 0.0;
-  double resolution_Hz = 0.0;    // df = sample_rate / segment_samples [Hz]
+  double resolution_Hz = 0.0;  // df = sample_rate / segment_samples [Hz]
   std::size_t segment_samples = 0;
-  std::size_t segments = 0;      // averaged segments (samples after the last whole one unused)
+  std::size_t segments = 0;          // averaged segments (samples after the last whole one unused)
   std::vector<double> frequency_Hz;  // k df, k = 0 .. L/2 [Hz]
   std::vector<double> psd;           // [signal unit² / Hz], one-sided
 
