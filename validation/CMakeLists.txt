@@ -1,5 +1,5 @@
-# validation: campaigns (the task executor: a thread pool, OpenMPI across
-# machines), theory-vs-test comparison.
+# validation: campaigns (run on the task executor: a thread pool, OpenMPI
+# across machines), theory-vs-test comparison and its signal metrics.
 find_package(MPI REQUIRED COMPONENTS CXX)
 
 railval_add_module(validation
@@ -10,6 +10,9 @@ railval_add_module(validation
     src/mpi_executor.cpp
     src/positions.cpp
     src/run_stamp.cpp
+    src/sample_statistics.cpp
+    src/signal_metrics.cpp
+    src/spectrum.cpp
     src/task_executor.cpp
-  DEPS railval::assessment railval::simulation railval::acquisition tomlplusplus::tomlplusplus
-    fmt::fmt Threads::Threads MPI::MPI_CXX)
+  DEPS railval::assessment railval::simulation railval::calibration railval::acquisition
+    tomlplusplus::tomlplusplus Eigen3::Eigen fmt::fmt Threads::Threads MPI::MPI_CXX)

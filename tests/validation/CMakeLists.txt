@@ -2,6 +2,9 @@
 railval_add_test(validation_tests
   SOURCES
     campaign_test.cpp
+    sample_statistics_test.cpp
+    signal_metrics_test.cpp
+    spectrum_test.cpp
     task_executor_test.cpp
   DEPS railval::validation)
 target_compile_definitions(validation_tests PRIVATE RAILVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
