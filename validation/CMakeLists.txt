@@ -6,6 +6,7 @@ railval_add_module(validation
   SOURCES
     src/campaign.cpp
     src/campaign_runner.cpp
+    src/comparison.cpp
     src/mpi_broadcast.cpp
     src/mpi_executor.cpp
     src/positions.cpp
@@ -14,5 +15,6 @@ railval_add_module(validation
     src/signal_metrics.cpp
     src/spectrum.cpp
     src/task_executor.cpp
+    src/vehicle_record.cpp
   DEPS railval::assessment railval::simulation railval::calibration railval::acquisition
     tomlplusplus::tomlplusplus Eigen3::Eigen fmt::fmt Threads::Threads MPI::MPI_CXX)
