@@ -21,6 +21,7 @@ endforeach()
 railval_add_module(reports
   SOURCES
     src/campaign_report.cpp
+    src/comparison_report.cpp
     src/decimation.cpp
     src/html_escape.cpp
     src/html_report.cpp

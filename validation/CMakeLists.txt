@@ -6,6 +6,7 @@ railval_add_module(validation
   SOURCES
     src/campaign.cpp
     src/campaign_runner.cpp
+    src/compare_manifest.cpp
     src/comparison.cpp
     src/mpi_broadcast.cpp
     src/mpi_executor.cpp

@@ -125,22 +125,32 @@ TEST_F(CliTest, CalibrateNeverOverwritesItsInput) {
   EXPECT_EQ(fs::file_size(steps), before);
 }
 
-// The demo's three steps on the bundled data: every output exists and the
-// indices table has the columns the issue fixes.
-TEST_F(CliTest, DemoWritesCalibrationForcesAndIndices) {
+// The demo's whole chain on the bundled data (theory campaign, field test,
+// strain records, comparison, report); `railval compare` on the test
+// records it leaves gives the comparison the demo made in memory, byte for
+// byte. Labelled long (a minute here, many under the sanitizers).
+TEST_F(CliTest, DemoIsTheWholeChainLong) {
   const auto r = run(fmt::format("demo --out '{}'", dir_.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* name :
-       {"calibration.toml", "forces.csv", "indices.csv", "indices.settings.toml"}) {
+  for (const char* name : {"theory/positions.csv", "theory/runs.csv", "field/truth.toml",
+                           "field/compare.toml", "field/calibration_V1.toml", "comparison.csv",
+                           "report.html"}) {
     EXPECT_TRUE(fs::exists(dir_ / name)) << name;
   }
-  std::ifstream indices(dir_ / "indices.csv");
-  std::string header;
-  std::getline(indices, header);
-  EXPECT_EQ(
-      header.rfind("item,index,value,unit,limit,verdict,time_s,distance_m,speed_kmh,section", 0),
-      0u)
-      << header;
+  const auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string demo = slurp(dir_ / "comparison.csv");
+  EXPECT_EQ(demo.rfind("run,group,mode,speed_kmh,line,position,section,quantity,metric,unit,"
+                       "test_mean,test_std,test_count,theory,deviation,tolerance,verdict\n",
+                       0),
+            0u);
+  EXPECT_NE(r.output.find("6/6 report"), std::string::npos) << r.output;
+  const auto again = run(fmt::format("compare '{}' -o '{}'", (dir_ / "field/compare.toml").string(),
+                                     (dir_ / "again.csv").string()));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(slurp(dir_ / "again.csv"), demo);
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ Record scaled(Record r, double factor) {
 }
 
 ComparedRun compared(Record theory, std::vector<Record> tests) {
-  ComparedRun run{"r1", "g", "traction", "line", 72.0, 3, std::move(theory), "theory.h5", {}, {}};
+  ComparedRun run{"r1", "g", "traction", "line", 72.0, 3, {}, std::move(theory), "theory.h5", {}, {}};
   for (std::size_t k = 0; k < tests.size(); ++k) {
     run.tests.push_back(std::move(tests[k]));
     run.test_names.push_back("test" + std::to_string(k + 1) + ".csv");

@@ -208,7 +208,7 @@ Campaign read_campaign(const fs::path& file, const fs::path& library_dir) {
   const toml::table document = acquisition::parse_toml_file(file, "campaign");
   const TomlTableReader top(document, file.string(), "");
   top.only({"title", "group", "mode", "line", "speeds_kmh", "seeds", "runs", "run", "record",
-            "assessment"});
+            "assessment", "vehicle_override"});
   const fs::path folder = file.parent_path();
   Campaign c;
   c.file = file;
@@ -228,6 +228,10 @@ Campaign read_campaign(const fs::path& file, const fs::path& library_dir) {
   }
   if (const auto record = top.optional_table("record")) read_record(*record, c);
   if (const auto a = top.optional_table("assessment")) read_assessment(*a, folder, c);
+  if (top.has("vehicle_override")) {
+    top.table_array("vehicle_override");  // an array of tables; the case reader checks them
+    c.vehicle_overrides = *document.get("vehicle_override")->as_array();
+  }
 
   const std::string runs = top.has("runs") ? top.string("runs") : "product";
   if (runs == "product") {
@@ -313,6 +317,7 @@ simulation::SimulationCase campaign_case(const Campaign& c, const CampaignRun& r
     record.insert("vehicles", std::move(list));
   }
   doc.insert_or_assign("record", std::move(record));
+  if (!c.vehicle_overrides.empty()) doc.insert_or_assign("vehicle_override", c.vehicle_overrides);
   try {
     return simulation::read_simulation_case(doc, line.case_file, c.library_dir);
   } catch (const InputError& e) {
@@ -359,6 +364,7 @@ std::string run_definition(const Campaign& c, const CampaignRun& run) {
                      line.run_distance_m ? fmt::format("{:.17g}", *line.run_distance_m) : "-",
                      line.judged.size());
   for (const assessment::SectionKind k : line.judged) out << assessment::to_string(k) << "\n";
+  out << "[vehicle_override]\n" << toml::toml_formatter(c.vehicle_overrides) << "\n";
   out << "[record]\nvehicles =";
   for (const int p : c.vehicles) out << " " << p;
   out << fmt::format("\nwrite_records = {}\nformat = {}\n", c.write_records, c.record_extension);

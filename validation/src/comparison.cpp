@@ -32,11 +32,12 @@ std::string unit_of_index(const std::string& index) {
 }
 
 assessment::AssessmentResult assess(const acquisition::Record& record, const std::string& name,
-                                    const ComparisonSettings& s, double fallback_axle_load_kN) {
+                                    const ComparedRun& run, const ComparisonSettings& s,
+                                    double fallback_axle_load_kN) {
   assessment::AssessOptions o = s.assess;
   if (o.static_axle_load_kN == 0)
     o.static_axle_load_kN = record_static_axle_load_kN(record.header).value_or(fallback_axle_load_kN);
-  return assessment::assess_record(record, o, s.sections, name);
+  return assessment::assess_record(record, o, run.sections, name);
 }
 
 bool strictly_increasing(const std::vector<double>& x) {
@@ -112,13 +113,13 @@ void compare_one(const ComparedRun& run, const ComparisonSettings& s, Comparison
                       fmt::format("run {} position {}: expected at least one test record",
                                   run.run, run.position));
   const double axle_load = record_static_axle_load_kN(run.theory.header).value_or(0.0);
-  const assessment::AssessmentResult theory = assess(run.theory, run.theory_name, s, axle_load);
+  const assessment::AssessmentResult theory = assess(run.theory, run.theory_name, run, s, axle_load);
   std::vector<assessment::AssessmentResult> tests;
   for (std::size_t t = 0; t < run.tests.size(); ++t)
-    tests.push_back(assess(run.tests[t], run.test_names[t], s, axle_load));
+    tests.push_back(assess(run.tests[t], run.test_names[t], run, s, axle_load));
 
   std::vector<std::string> sections = {"all"};
-  for (const assessment::Section& section : s.sections) sections.push_back(section.label);
+  for (const assessment::Section& section : run.sections) sections.push_back(section.label);
   for (const std::string& section : sections) {
     for (const std::string& index : position_indices()) {
       ComparisonRow row = base_row(run, section, index, "maximum", unit_of_index(index));

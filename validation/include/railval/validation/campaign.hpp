@@ -77,6 +77,11 @@ struct Campaign {
   bool write_records = true;
   std::string record_extension = ".h5";
 
+  // [[vehicle_override]] tables (positions, parameters), as a case's: put
+  // into every run's case (a campaign of changed vehicles, e.g. the demo's
+  // "field" truth).
+  toml::array vehicle_overrides;
+
   // [assessment]: standard, profile file, vehicle class (the static axle
   // loads come from each vehicle); sections from each line's segments, or
   // from a sections CSV (same for every line).

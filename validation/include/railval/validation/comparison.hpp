@@ -40,7 +40,6 @@ struct ComparisonTolerances {
 
 struct ComparisonSettings {
   assessment::AssessOptions assess;  // standard, profile, vehicle class; the axle load per record
-  std::vector<assessment::Section> sections;
   // Time-history channels (W1.L.Q_kN, CB1.acc_y); empty: every wheel force
   // and carbody acceleration both records have.
   std::vector<std::string> channels;
@@ -57,6 +56,7 @@ struct ComparedRun {
   std::string run, group, mode, line;
   double speed_kmh = 0;
   int position = 0;
+  std::vector<assessment::Section> sections;  // of the run's line (campaign_sections)
   acquisition::Record theory;
   std::string theory_name;  // for messages
   std::vector<acquisition::Record> tests;
