@@ -2,6 +2,7 @@
 railval_add_test(validation_tests
   SOURCES
     campaign_test.cpp
+    compare_manifest_test.cpp
     comparison_test.cpp
     sample_statistics_test.cpp
     signal_metrics_test.cpp
