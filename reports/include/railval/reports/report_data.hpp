@@ -37,7 +37,7 @@ struct ComparisonPoint {
   double test_mean = kNaN, test_std = kNaN;  // over the test's repeats, in `unit`
   int test_count = 0;                        // repeats behind test_mean
   double theory = kNaN;                      // in `unit`
-  double deviation = kNaN;                   // (theory - test_mean)/test_mean, 1
+  double deviation = kNaN;                   // (test_mean - theory)/|theory|, 1
   std::optional<double> limit;               // in `unit`
   std::string verdict;                       // of the comparison: agree/disagree/n/a
 };
