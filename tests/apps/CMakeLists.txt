@@ -12,3 +12,27 @@ target_compile_definitions(apps_tests PRIVATE
   RAILVAL_PROFILES_DIR="${PROJECT_SOURCE_DIR}/datasets/profiles"
   RAILVAL_EN15302_DIR="${PROJECT_SOURCE_DIR}/datasets/en15302"
   RAILVAL_CASES_DIR="${PROJECT_SOURCE_DIR}/datasets/cases")
+
+# `railval campaign` end to end (campaign_cli_test.cpp): its own executable
+# so that its tests can carry three labels: the campaign runs (seconds each
+# in release, minutes under the sanitizers) `long`, the one under mpirun
+# `mpi` (the sanitizer test preset leaves out both; OpenMPI's allocations
+# held at exit read as leaks), the rest (bad input, plan: no runs) none.
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json REQUIRED)
+add_executable(campaign_cli_tests campaign_cli_test.cpp)
+target_link_libraries(campaign_cli_tests PRIVATE fmt::fmt nlohmann_json::nlohmann_json
+  GTest::gtest GTest::gtest_main railval_build_flags)
+target_include_directories(campaign_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+add_dependencies(campaign_cli_tests railval)
+target_compile_definitions(campaign_cli_tests PRIVATE
+  RAILVAL_EXE="$<TARGET_FILE:railval>" RAILVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+set(campaign_long "*.Long*")
+set(campaign_mpi "*.Mpi*")
+set(campaign_env "RAILVAL_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(campaign_cli_tests DISCOVERY_MODE PRE_TEST
+  TEST_FILTER "-${campaign_long}:${campaign_mpi}" PROPERTIES ENVIRONMENT "${campaign_env}")
+gtest_discover_tests(campaign_cli_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "${campaign_long}"
+  PROPERTIES ENVIRONMENT "${campaign_env}" LABELS long TIMEOUT 900)
+gtest_discover_tests(campaign_cli_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "${campaign_mpi}"
+  PROPERTIES ENVIRONMENT "${campaign_env}" LABELS mpi TIMEOUT 300)
