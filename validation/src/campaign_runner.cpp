@@ -48,8 +48,12 @@ std::string execute_run(const Campaign& c, const CampaignRun& run, const fs::pat
                         const CampaignOptions& o, const std::function<void(double)>& progress) {
   const auto started = std::chrono::steady_clock::now();
   const fs::path dir = run_folder(out_dir, run);
-  // A run being redone is unfinished until its new stamp is written.
+  // A run being redone is unfinished until its new stamp is written (the
+  // stamp goes first). Then the folder is emptied: a killed run's
+  // temporaries (SIGKILL runs no cleanup) and the files of an earlier
+  // definition (a record no longer written) are not left beside the new run.
   fs::remove(dir / kStampName);
+  fs::remove_all(dir);
   fs::create_directories(dir);
 
   const simulation::SimulationCase s = campaign_case(c, run);
