@@ -425,6 +425,20 @@ TEST_F(CampaignCliTest, LongChangedInputsRedoOnlyTheirRuns) {
   EXPECT_NE(r.output.find("indices.csv is missing or altered"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("does not parse"), std::string::npos) << r.output;
   EXPECT_EQ(slurp(out / "positions.csv"), second);
+
+  // Line b pointed at another case file (irregularities up to 30 m instead
+  // of 40 m): its runs are redone with the new file and their rows change,
+  // though the file the stamps name (b.toml) is as it was.
+  write("b30.toml", std::regex_replace(line_case(), std::regex("wavelength_max_m = 40.0"),
+                                       "wavelength_max_m = 30.0"));
+  spec.lines = std::regex_replace(spec.lines, std::regex("b\\.toml"), "b30.toml");
+  write("c.toml", campaign_text(spec));
+  r = run_campaign(campaign, out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(in_state(states(), "done"), (Ids{"g-coast-80kmh-b-s1", "g-emergency-80kmh-b-s1"}))
+      << slurp(out / "runs.csv");
+  EXPECT_EQ(in_state(states(), "kept"), (Ids{"g-coast-80kmh-a-s1", "g-emergency-80kmh-a-s1"}));
+  EXPECT_NE(slurp(out / "positions.csv"), second);
 }
 
 // ---------------------------------------------------------------------------

@@ -31,8 +31,15 @@ constexpr double kBrakingCostFactor = 2.0;
 
 const char* kStampName = "run.toml";
 
+// The run's definition and which files it names: the stamp checks the
+// contents of the files it read, so a line pointed at another case file (or
+// the campaign at another profile or sections file) must change the digest.
 std::string definition_digest(const Campaign& c, const CampaignRun& r) {
-  return text_digest(run_definition(c, r));
+  const auto path = [](const fs::path& p) { return fs::absolute(p).lexically_normal().string(); };
+  std::string files = "[files]\ncase = " + path(c.line_of(r).case_file) + "\n";
+  if (c.assess.profile_file) files += "profile = " + path(*c.assess.profile_file) + "\n";
+  if (c.sections_file) files += "sections = " + path(*c.sections_file) + "\n";
+  return text_digest(run_definition(c, r) + files);
 }
 
 double estimate_cpu_s(const Campaign& c, const CampaignRun& r) {
