@@ -22,3 +22,17 @@ target_compile_definitions(train_realtime PRIVATE
   RAILVAL_VEHICLES_DIR="${PROJECT_SOURCE_DIR}/datasets/vehicles"
   RAILVAL_COUPLERS_DIR="${PROJECT_SOURCE_DIR}/datasets/couplers"
   RAILVAL_CASES_DIR="${PROJECT_SOURCE_DIR}/datasets/cases")
+# Campaign throughput: runs per hour of `railval campaign run` on 1 and 2
+# cores (jobs, threads per run, 2 MPI ranks), ratios to the 1-core figure
+# of the same program run, and the report's chromium render time
+# (docs/performance.md). Runs the railval program, as a user would.
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json REQUIRED)
+add_executable(campaign_scaling campaign_scaling.cpp)
+target_link_libraries(campaign_scaling PRIVATE fmt::fmt nlohmann_json::nlohmann_json
+  railval_build_flags)
+target_include_directories(campaign_scaling PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+add_dependencies(campaign_scaling railval)
+target_compile_definitions(campaign_scaling PRIVATE
+  RAILVAL_EXE="$<TARGET_FILE:railval>" RAILVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+  RAILVAL_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns")
