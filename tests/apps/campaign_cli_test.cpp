@@ -467,6 +467,17 @@ TEST_F(CampaignCliTest, LongFailedRunIsReportedWhileTheOthersGoOn) {
   EXPECT_NE(runs["g-coast-80kmh-held-s1"].message.find("simulation stopped at t ="),
             std::string::npos)
       << runs["g-coast-80kmh-held-s1"].message;
+  // Where it stops: the wagon's 93.8 t (86 t body and lading, 2 x 0.6 t
+  // bolsters, 4 x 0.45 t side frames, 4 x 1.2 t wheelsets; c70_loaded.toml)
+  // held by 300 kN falls from 80/3.6 m/s to the 1 m/s (3.6 km/h) limit in
+  // t = 93.8 t x (22.22 - 1) m/s / 300 kN = 6.63 s. 5 %: the wheelsets'
+  // spin inertia adds 4 x 90 kg m^2 / (0.42 m)^2 = 2.0 t of effective mass
+  // (+2.2 %), curving and creep resistance take a little off.
+  std::smatch stop;
+  const std::string& failed = runs["g-coast-80kmh-held-s1"].message;
+  ASSERT_TRUE(std::regex_search(failed, stop, std::regex(R"(stopped at t = ([0-9.]+) s)"))) << failed;
+  const double closed_form_s = 93.8e3 * (80.0 / 3.6 - 1.0) / 300e3;
+  EXPECT_NEAR(std::stod(stop[1]), closed_form_s, 0.05 * closed_form_s) << failed;
   EXPECT_NE(r.output.find("failed: g-coast-80kmh-held-s1: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("1 of 2 runs failed"), std::string::npos) << r.output;
   // positions.csv: the header and the done run's rows, exactly its own file.
