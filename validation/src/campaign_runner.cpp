@@ -31,8 +31,15 @@ constexpr double kBrakingCostFactor = 2.0;
 
 const char* kStampName = "run.toml";
 
+// The run's definition and which files it names: the stamp checks the
+// contents of the files it read, so a line pointed at another case file (or
+// the campaign at another profile or sections file) must change the digest.
 std::string definition_digest(const Campaign& c, const CampaignRun& r) {
-  return text_digest(run_definition(c, r));
+  const auto path = [](const fs::path& p) { return fs::absolute(p).lexically_normal().string(); };
+  std::string files = "[files]\ncase = " + path(c.line_of(r).case_file) + "\n";
+  if (c.assess.profile_file) files += "profile = " + path(*c.assess.profile_file) + "\n";
+  if (c.sections_file) files += "sections = " + path(*c.sections_file) + "\n";
+  return text_digest(run_definition(c, r) + files);
 }
 
 double estimate_cpu_s(const Campaign& c, const CampaignRun& r) {
@@ -48,8 +55,12 @@ std::string execute_run(const Campaign& c, const CampaignRun& run, const fs::pat
                         const CampaignOptions& o, const std::function<void(double)>& progress) {
   const auto started = std::chrono::steady_clock::now();
   const fs::path dir = run_folder(out_dir, run);
-  // A run being redone is unfinished until its new stamp is written.
+  // A run being redone is unfinished until its new stamp is written (the
+  // stamp goes first). Then the folder is emptied: a killed run's
+  // temporaries (SIGKILL runs no cleanup) and the files of an earlier
+  // definition (a record no longer written) are not left beside the new run.
   fs::remove(dir / kStampName);
+  fs::remove_all(dir);
   fs::create_directories(dir);
 
   const simulation::SimulationCase s = campaign_case(c, run);
