@@ -1,5 +1,7 @@
 #include "railval/datasets/strain_from_forces.hpp"
 
+#include "railval/datasets/seeded_random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -22,14 +24,6 @@ constexpr std::uint64_t kCalibrationNoise = 2;
 constexpr std::uint64_t kStrainNoiseBase = 200;  // + 2 * wheel index + (0 eps_P, 1 eps_Q)
 constexpr std::size_t kRecordBlockRows = 8192;   // rows per block of strain_from_forces
 
-std::uint64_t splitmix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
 // As synthetic_test.cpp's round_to: x to a multiple of 1/per_unit, no -0.
 double round_to(double x, double per_unit) { return std::round(x * per_unit) / per_unit + 0.0; }
@@ -41,44 +35,6 @@ std::string strain_unit_of(const SyntheticTruth& truth) {
 }
 
 }  // namespace
-
-// --- Portable Gaussian (the generator's Rng) ----------------------------------
-
-namespace detail {
-
-NormalStream::NormalStream(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t x = seed ^ (stream * 0xD1B54A32D192ED03ULL);
-  for (auto& s : s_) s = splitmix64(x);
-}
-
-std::uint64_t NormalStream::next_u64() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
-double NormalStream::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
-
-double NormalStream::next() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  const double u1 = 1.0 - uniform();  // (0, 1]: log finite
-  const double u2 = uniform();
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
-  has_spare_ = true;
-  return r * std::cos(2.0 * std::numbers::pi * u2);
-}
-
-}  // namespace detail
 
 // --- Truth of n wheelsets ------------------------------------------------------
 
@@ -108,7 +64,7 @@ SyntheticTruth make_wheelset_truth(const WheelsetTruthOptions& options) {
   for (int chunk = 0; 4 * chunk < options.wheelsets; ++chunk) {
     SyntheticOptions o;
     std::uint64_t mix = options.seed + static_cast<std::uint64_t>(chunk);
-    o.seed = chunk == 0 ? options.seed : splitmix64(mix);
+    o.seed = chunk == 0 ? options.seed : SeededRandom::splitmix64(mix);
     o.wheelsets = 4;
     o.strain_unit = options.strain_unit;
     o.offset_drift = options.offset_drift;
@@ -132,10 +88,10 @@ SyntheticTruth make_wheelset_truth(const WheelsetTruthOptions& options) {
 
 std::vector<calibration::LoadStep> calibration_steps(const SyntheticTruth& truth,
                                                      const SyntheticOptions& options) {
-  // Row for row write_calibration_steps (synthetic_test.cpp): the programme,
+  // The programme write_calibration_steps writes (synthetic_test.cpp):
   // the 0.01 kN load display, one reading-noise stream over all wheels in
   // file order, the optional 0.001 ue (1e-6 mV/V) reading resolution.
-  detail::NormalStream noise(options.seed, kCalibrationNoise);
+  SeededRandom noise(options.seed, kCalibrationNoise);
   const double p0 = truth.static_wheel_load_kN;
   std::vector<std::pair<double, double>> program;
   for (const double level : {0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5}) {
@@ -157,9 +113,9 @@ std::vector<calibration::LoadStep> calibration_steps(const SyntheticTruth& truth
       s.P_kN = std::round(p * 100) / 100;
       s.Q_kN = std::round(q * 100) / 100;
       s.eps_P =
-          w.kp * s.P_kN + w.epq * s.Q_kN + w.eps_p0 + options.calibration_noise * noise.next();
+          w.kp * s.P_kN + w.epq * s.Q_kN + w.eps_p0 + options.calibration_noise * noise.normal();
       s.eps_Q =
-          w.eqp * s.P_kN + w.kq * s.Q_kN + w.eps_q0 + options.calibration_noise * noise.next();
+          w.eqp * s.P_kN + w.kq * s.Q_kN + w.eps_q0 + options.calibration_noise * noise.normal();
       if (options.daq_resolution) {
         const double scale = truth.strain_per_ue == 1.0 ? 1e3 : 1e6;
         s.eps_P = round_to(s.eps_P, scale);
@@ -290,12 +246,12 @@ void StrainFromForces::convert(const acq::Block& in, acq::Block& out) {
     const double* Q = in.column(w.column_Q).data();
     double* eP = out.column_storage(w.column_P);
     double* eQ = out.column_storage(w.column_Q);
-    detail::NormalStream& nP = noise_[w.noise];
-    detail::NormalStream& nQ = noise_[w.noise + 1];
+    SeededRandom& nP = noise_[w.noise];
+    SeededRandom& nQ = noise_[w.noise + 1];
     for (std::size_t i = 0; i < n; ++i) {
       // The expression and order of write_field_record: the same bits.
-      eP[i] = w.kp * P[i] + w.epq * Q[i] + w.eps_p0 + strain_noise_ * nP.next();
-      eQ[i] = w.eqp * P[i] + w.kq * Q[i] + w.eps_q0 + strain_noise_ * nQ.next();
+      eP[i] = w.kp * P[i] + w.epq * Q[i] + w.eps_p0 + strain_noise_ * nP.normal();
+      eQ[i] = w.eqp * P[i] + w.kq * Q[i] + w.eps_q0 + strain_noise_ * nQ.normal();
     }
   }
   out.set_rows(n);

@@ -1,5 +1,8 @@
 #include "railval/datasets/synthetic_test.hpp"
 
+#include "railval/datasets/seeded_random.hpp"
+#include "railval/datasets/strain_from_forces.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -25,56 +28,7 @@ constexpr double kUePerMvPerV = 500.0;      // full bridge, gauge factor 2
 // Published example matrix (Lin et al. 2016), µε/kN; each wheel varies around it.
 constexpr double kKp = 0.7338, kEqp = 0.1743, kKq = 2.5403, kEpq = 0.0361;
 
-// --- Portable seeded random numbers ------------------------------------------
-// std::normal_distribution differs between standard libraries, so the Gaussian
-// is made here (Box-Muller on the 53-bit uniform of a SplitMix64-seeded
-// xoshiro256**): the same seed gives the same numbers everywhere.
-std::uint64_t splitmix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-class Rng {
- public:
-  // One independent stream per (seed, stream id) pair.
-  Rng(std::uint64_t seed, std::uint64_t stream) {
-    std::uint64_t x = seed ^ (stream * 0xD1B54A32D192ED03ULL);
-    for (auto& s : s_) s = splitmix64(x);
-  }
-  std::uint64_t next_u64() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double symmetric() { return 2.0 * uniform() - 1.0; }                            // [-1, 1)
-  double normal() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u1 = 1.0 - uniform();  // (0, 1]: log finite
-    const double u2 = uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
-    has_spare_ = true;
-    return r * std::cos(2.0 * std::numbers::pi * u2);
-  }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::array<std::uint64_t, 4> s_{};
-  bool has_spare_ = false;
-  double spare_ = 0;
-};
+using Rng = SeededRandom;  // seeded_random.hpp
 
 // Stream ids, so adding one stream never changes another's numbers.
 enum Stream : std::uint64_t {
@@ -354,44 +308,19 @@ double curvature_fraction(const SyntheticTruth& truth, double s_m) {
 
 void write_calibration_steps(const std::filesystem::path& csv, const SyntheticTruth& truth,
                              const SyntheticOptions& options) {
-  Rng noise(options.seed, kCalibrationNoise);
   std::string text = "wheelset,wheel,P_kN,Q_kN,eps_P,eps_Q\n";
-  const double p0 = truth.static_wheel_load_kN;
-  // Load programme: vertical 0 -> 1.5 P0 in quarter steps, then at each
-  // vertical level >= 0.5 P0 lateral 0 -> ±0.6 P in steps of 0.2 P; loaded up
-  // and then unloaded (two passes over the same points).
-  std::vector<std::pair<double, double>> program;
-  for (const double level : {0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5}) {
-    const double p = level * p0;
-    program.emplace_back(p, 0.0);
-    if (level < 0.5) continue;
-    for (const double r : {0.2, 0.4, 0.6, -0.2, -0.4, -0.6}) program.emplace_back(p, r * p);
-  }
-  const std::size_t up = program.size();
-  for (std::size_t i = up; i-- > 0;) program.push_back(program[i]);
-  for (const auto& w : truth.wheels) {
-    for (const auto& [p, q] : program) {
-      // Rounded to 0.01 kN as a load cell display would give them.
-      const double pr = std::round(p * 100) / 100, qr = std::round(q * 100) / 100;
-      double ep = w.kp * pr + w.epq * qr + w.eps_p0 + options.calibration_noise * noise.normal();
-      double eq = w.eqp * pr + w.kq * qr + w.eps_q0 + options.calibration_noise * noise.normal();
-      if (options.daq_resolution) {  // 0.001 µε (or 1e-6 mV/V) as the readings are averaged
-        const double scale = truth.strain_per_ue == 1.0 ? 1e3 : 1e6;
-        ep = round_to(ep, scale);
-        eq = round_to(eq, scale);
-      }
-      // Appended piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on a long
-      // std::string operator+ chain with a char in it.
-      text += "W";
-      text += std::to_string(w.wheelset);
+  for (const calibration::LoadStep& step : calibration_steps(truth, options)) {
+    // Appended piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on a long
+    // std::string operator+ chain with a char in it.
+    text += "W";
+    text += std::to_string(step.wheelset);
+    text += ',';
+    text += step.side;
+    for (const double x : {step.P_kN, step.Q_kN, step.eps_P, step.eps_Q}) {
       text += ',';
-      text += w.side;
-      for (const double x : {pr, qr, ep, eq}) {
-        text += ',';
-        text += num(x);
-      }
-      text += '\n';
+      text += num(x);
     }
+    text += '\n';
   }
   write_text_atomically(csv, text);
 }

@@ -22,6 +22,7 @@
 
 #include "railval/acquisition/record.hpp"
 #include "railval/calibration/load_steps.hpp"
+#include "railval/datasets/seeded_random.hpp"
 #include "railval/datasets/synthetic_test.hpp"
 
 namespace railval::datasets {
@@ -67,24 +68,6 @@ struct StrainFromForcesOptions {
   std::string validate() const;
 };
 
-namespace detail {
-// Seeded N(0, 1) stream: Box-Muller on the 53-bit uniform of a
-// SplitMix64-seeded xoshiro256**, one stream per (seed, stream id): the
-// generator's Rng (synthetic_test.cpp), so the numbers match its files and
-// are the same on every standard library.
-class NormalStream {
- public:
-  NormalStream(std::uint64_t seed, std::uint64_t stream);
-  double next();
-
- private:
-  std::uint64_t next_u64();
-  double uniform();  // [0, 1)
-  std::array<std::uint64_t, 4> s_{};
-  bool has_spare_ = false;
-  double spare_ = 0.0;
-};
-}  // namespace detail
 
 // Block-wise: made once from the force record's header, then fed its blocks
 // in order (the noise streams run on across blocks, so the result does not
@@ -117,7 +100,7 @@ class StrainFromForces {
   double strain_noise_ = 0.0;
   acquisition::RecordHeader in_header_, out_header_;
   std::vector<Wheel> wheels_;
-  std::vector<detail::NormalStream> noise_;
+  std::vector<SeededRandom> noise_;
   std::uint64_t rows_done_ = 0;
 };
 
