@@ -6,6 +6,9 @@ railval_add_test(apps_tests SOURCES cli_test.cpp cli_ranges_test.cpp
   DEPS railval_cli_support railval::simulation fmt::fmt
   LONG "*LimitCycleCriticalSpeed*:*DisturbanceCriticalSpeed*:*Long:*ProfilesModeEqualsItsDeltaRThroughTheCsv")
 add_dependencies(apps_tests railval)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(apps_tests PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # headless_browser.hpp
 target_compile_definitions(apps_tests PRIVATE
   RAILVAL_EXE="$<TARGET_FILE:railval>"
   RAILVAL_SAMPLE_DIR="${PROJECT_SOURCE_DIR}/datasets/sample"

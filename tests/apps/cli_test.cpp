@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli_test_support.hpp"
+#include "headless_browser.hpp"
 
 namespace {
 
@@ -151,6 +152,14 @@ TEST_F(CliTest, DemoIsTheWholeChainLong) {
                                      (dir_ / "again.csv").string()));
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(slurp(dir_ / "again.csv"), demo);
+  // The report renders in headless chromium: every chart, no error, no request.
+  const railval::test::BrowserResult page = railval::test::open_in_chromium(dir_ / "report.html");
+  ASSERT_FALSE(page.status.is_null()) << page.problem;
+  EXPECT_EQ(page.status.value("done", false), true) << page.status.dump();
+  EXPECT_GT(page.status.value("charts", 0), 5) << page.status.dump();
+  EXPECT_EQ(page.status.value("rendered", -1), page.status.value("charts", -2)) << page.status.dump();
+  EXPECT_TRUE(page.status["errors"].empty()) << page.status.dump();
+  EXPECT_TRUE(page.status["blocked"].empty()) << page.status.dump();
 }
 
 }  // namespace
