@@ -22,8 +22,11 @@ railval_add_test(simulation_vehicle_tests
   # same code runs there in the shorter freight tests. The library
   # vehicles' and the regularised wagon's Zhai-against-RK4 checks: 5-8 min
   # each under ASan; the test car's run there, and the regularised law's
-  # element in friction_element_test.
-  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*")
+  # element in friction_element_test. The linear search on the DYTSI table
+  # and the rigid bogie's kinematic oscillation: 3 min each under ASan; the
+  # same linear search and kick response run there on the profiles' table,
+  # the kinematic oscillation on the free wheelset.
+  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel")
 target_include_directories(simulation_vehicle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle)
 target_compile_definitions(simulation_vehicle_tests PRIVATE
   RAILVAL_PROFILES_DIR="${PROJECT_SOURCE_DIR}/datasets/profiles"
