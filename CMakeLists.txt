@@ -29,9 +29,16 @@ find_package(Threads REQUIRED)
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h REQUIRED)
 
-# A module joins the build once its folder has a CMakeLists.txt; simulation,
-# validation and reports are later work (see their README.md).
-foreach(module acquisition calibration assessment simulation validation reports)
+# A module joins the build once its folder has a CMakeLists.txt. The fuzz
+# build needs only the readers its targets feed (tests/fuzz/CMakeLists.txt):
+# building the simulator, campaigns and reports with clang there would only
+# cost CI time.
+if(RAILVAL_FUZZ)
+  set(railval_modules acquisition calibration)
+else()
+  set(railval_modules acquisition calibration assessment simulation validation reports)
+endif()
+foreach(module ${railval_modules})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
