@@ -25,8 +25,10 @@ railval_add_test(simulation_vehicle_tests
   # element in friction_element_test. The linear search on the DYTSI table
   # and the rigid bogie's kinematic oscillation: 3 min each under ASan; the
   # same linear search and kick response run there on the profiles' table,
-  # the kinematic oscillation on the free wheelset.
-  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel")
+  # the kinematic oscillation on the free wheelset. The loaded wagon's
+  # steady curving (6 min under ASan): the empty wagon runs the same
+  # three-piece-bogie code there.
+  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel:*SteadyCurvingAt90KmhOnSeed001sCurve/loaded")
 target_include_directories(simulation_vehicle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle)
 target_compile_definitions(simulation_vehicle_tests PRIVATE
   RAILVAL_PROFILES_DIR="${PROJECT_SOURCE_DIR}/datasets/profiles"
