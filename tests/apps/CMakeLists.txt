@@ -29,7 +29,8 @@ target_link_libraries(campaign_cli_tests PRIVATE fmt::fmt nlohmann_json::nlohman
 target_include_directories(campaign_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(campaign_cli_tests railval)
 target_compile_definitions(campaign_cli_tests PRIVATE
-  RAILVAL_EXE="$<TARGET_FILE:railval>" RAILVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  RAILVAL_EXE="$<TARGET_FILE:railval>" RAILVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+  RAILVAL_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns")
 set(campaign_long "*.Long*")
 set(campaign_mpi "*.Mpi*")
 set(campaign_env "RAILVAL_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")

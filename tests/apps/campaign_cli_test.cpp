@@ -621,4 +621,29 @@ TEST_F(CampaignCliTest, LongReportRendersInChromium) {
   EXPECT_TRUE(s["blocked"].empty()) << s.dump();
 }
 
+// The shipped reduced copy of seed 001's campaign (what CI runs of it):
+// every run done, and positions.csv one row per run, vehicle and index
+// (4 runs x 9 vehicles x 5 indices), each with a limit and a verdict.
+TEST_F(CampaignCliTest, LongReducedSeed001CampaignRuns) {
+  const fs::path campaign = fs::path(RAILVAL_CAMPAIGNS_DIR) / "seed001_reduced.toml";
+  const RunResult r = run_railval(fmt::format("campaign run '{}' --out '{}' -j 2 --threads-per-run 1",
+                                              campaign.string(), (dir_ / "out").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 runs: 4 done, 0 kept from before, 0 failed"), std::string::npos)
+      << r.output;
+  std::ifstream positions(dir_ / "out" / "positions.csv");
+  std::string line;
+  std::getline(positions, line);
+  EXPECT_EQ(line, "group,mode,speed_kmh,line,vehicle,position,index,value,limit,verdict");
+  std::size_t rows = 0, judged = 0;
+  while (std::getline(positions, line)) {
+    ++rows;
+    judged += line.ends_with(",pass") || line.ends_with(",fail") ||
+              line.find(",excellent") != std::string::npos || line.ends_with(",good") ||
+              line.ends_with(",qualified");
+  }
+  EXPECT_EQ(rows, 4u * 9u * 5u);
+  EXPECT_EQ(judged, rows);
+}
+
 }  // namespace
