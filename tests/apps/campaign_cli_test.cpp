@@ -11,8 +11,9 @@
 //   - a failed run is reported with its message while the others go on;
 //   - bad input exits 2 naming file, row and key; `plan` prints the cost;
 //   - the --report page renders in headless chromium.
-// The simulation is deterministic (docs/ARCHITECTURE.md: same input and
-// seed, bit-identical output), so equality of files is exact, no tolerance.
+// The simulation is deterministic (same input and seed, bit-identical
+// output for any thread count: TrainRun.BitIdenticalForAnyThreadCount,
+// docs/validation.md), so equality of files is exact, no tolerance.
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -621,7 +622,9 @@ TEST_F(CampaignCliTest, LongReportRendersInChromium) {
   EXPECT_TRUE(s["blocked"].empty()) << s.dump();
 }
 
-// The shipped reduced copy of seed 001's campaign (what CI runs of it):
+// The shipped reduced copy of seed 001's campaign (Zhang, Li, Cui, Fu and
+// Guo, "Theoretical and experimental study on the speed-up of freight train
+// with mixed marshaling of light and heavy vehicle"; what CI runs of it):
 // every run done, and positions.csv one row per run, vehicle and index
 // (4 runs x 9 vehicles x 5 indices), each with a limit and a verdict.
 TEST_F(CampaignCliTest, LongReducedSeed001CampaignRuns) {
