@@ -9,6 +9,7 @@ railval_add_test(reports_tests
     html_report_browser_test.cpp
     vega_specs_test.cpp
   DEPS railval::reports)
-target_include_directories(reports_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../reports/src)
+target_include_directories(reports_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../reports/src
+  ${PROJECT_SOURCE_DIR}/tests/support)  # headless_browser.hpp
 target_compile_definitions(reports_tests PRIVATE
   RAILVAL_REPORTS_VENDOR_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../reports/vendor")

@@ -1,8 +1,8 @@
 #pragma once
 // Opens an HTML report in Debian's headless chromium, offline, and reads the
 // page's status line (#railval-status: charts, rendered, errors, blocked,
-// warnings, done), as tests/reports/html_report_browser_test.cpp does; shared
-// by the CLI tests (campaign report) and bench/campaign_scaling (render time).
+// warnings, done); shared by the reports' browser test, the CLI tests
+// (campaign and demo reports) and bench/campaign_scaling (render time).
 // Header-only: the tests and the bench link nothing for it but nlohmann-json.
 
 #include <chrono>
