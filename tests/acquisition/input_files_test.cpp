@@ -1,7 +1,8 @@
 // Tests that inputs are opened as plain regular files (a missing one, a
 // directory named as such), a byte-order mark is dropped, and an output is
 // refused when it is, by device and inode, a file read before: another
-// spelling, a symbolic or a hard link, whichever reader read it.
+// spelling, a symbolic or a hard link, whichever reader read it; and that
+// an InputCapture lists what one stage reads.
 #include "railval/acquisition/input_files.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "railval/acquisition/csv_table.hpp"
 #include "railval/acquisition/input_error.hpp"
@@ -83,6 +86,33 @@ TEST_F(InputFilesTest, OutputOverAnyNotedInputIsRefusedByIdentity) {
   EXPECT_NE(
       message([&] { refuse_overwriting_inputs(dir_ / "a" / ".." / "x.csv", {dir_ / "x.csv"}); }),
       "no error");
+}
+
+}  // namespace
+}  // namespace railval::acquisition
+
+namespace railval::acquisition {
+namespace {
+
+// Tests that a capture sees every file opened while it lives, on any thread
+// (contact tables are read on pool threads), each once, and nothing opened
+// before it or after it ended.
+TEST_F(InputFilesTest, CaptureSeesWhatIsReadWhileItLives) {
+  const fs::path before = write("before.txt", "0"), a = write("a.txt", "1"),
+                 b = write("b.txt", "2"), after = write("after.txt", "3");
+  read_input_text(before, "test file");
+  std::vector<fs::path> seen;
+  {
+    const InputCapture capture;
+    read_input_text(a, "test file");
+    std::thread([&] { read_input_text(b, "test file"); }).join();
+    read_input_text(a, "test file");  // twice: listed once
+    seen = capture.files();
+  }
+  EXPECT_EQ(seen, (std::vector<fs::path>{a, b}));
+  read_input_text(after, "test file");
+  const InputCapture next;  // a new capture starts empty
+  EXPECT_TRUE(next.files().empty());
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ railval_add_test(validation_tests
     campaign_test.cpp
     compare_manifest_test.cpp
     comparison_test.cpp
+    positions_test.cpp
     sample_statistics_test.cpp
     signal_metrics_test.cpp
     spectrum_test.cpp
