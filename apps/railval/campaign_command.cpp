@@ -67,6 +67,8 @@ void run(const CampaignCli& cli) {
   check_outputs({{"--out", out / "positions.csv"}, {"--report", fs::path(cli.report)}},
                 {fs::path(cli.file)});
   const va::Campaign c = va::read_campaign(cli.file, cli.library);
+  // The line cases read now: neither output may be one of them.
+  refuse_outputs_over_read_inputs({{"--out", out / "positions.csv"}, {"--report", fs::path(cli.report)}});
   va::CampaignOptions o;
   o.library_dir = cli.library;
   o.couplers_dir = cli.couplers;

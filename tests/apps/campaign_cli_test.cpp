@@ -555,6 +555,18 @@ speed_kmh = 80.0
   EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("expected a folder"), std::string::npos) << r.output;
   EXPECT_EQ(slurp(file), "not a folder\n");
+
+  // A report over the line case the campaign reads: refused before any run,
+  // the case untouched.
+  const std::string line_before = slurp(dir_ / "a.toml");
+  const RunResult over = run_railval(fmt::format("campaign run '{}' --out '{}' --report '{}'",
+                                                 good.string(), (dir_ / "out2").string(),
+                                                 (dir_ / "a.toml").string()));
+  EXPECT_EQ(over.exit_code, 2) << over.output;
+  EXPECT_NE(over.output.find("--report"), std::string::npos) << over.output;
+  EXPECT_NE(over.output.find("inputs are never overwritten"), std::string::npos) << over.output;
+  EXPECT_EQ(slurp(dir_ / "a.toml"), line_before);
+  EXPECT_FALSE(fs::exists(dir_ / "out2" / "runs")) << "a refused campaign ran";
 }
 
 // Tests that `campaign plan` prints the run count (the product of the

@@ -167,6 +167,8 @@ line = "r600"
   behind.replace(behind.find("apply_at_m = 300.0"), 18, "apply_at_m = 50.0");
   const std::string applied_behind = refusal(write_campaign("behind", "speeds_kmh = [80]\n", behind));
   EXPECT_NE(applied_behind.find("apply_at_m"), std::string::npos) << applied_behind;
+  // The mode's own line: its [[mode]] table's name (line 13 of the file written).
+  EXPECT_NE(applied_behind.find("row 13"), std::string::npos) << applied_behind;
 
   const std::string duplicate = refusal(write_campaign(
       "duplicate", "speeds_kmh = [80]\n", kGroups, "[[group]]\nname = \"a\"\nformation = \"HXD3\"\n"));

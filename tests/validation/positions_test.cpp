@@ -22,7 +22,7 @@ using assessment::SectionKind;
 Campaign one_run_campaign(std::vector<SectionKind> judged) {
   Campaign c;
   c.groups.push_back({"g", "HXD3", 1});
-  c.modes.push_back({"traction", {}, std::nullopt, std::nullopt});
+  c.modes.push_back({"traction", {}, std::nullopt, std::nullopt, 0});
   CampaignLine line;
   line.name = "r600";
   line.judged = std::move(judged);

@@ -80,6 +80,7 @@ CampaignGroup read_group(const TomlTableReader& t, const fs::path& library_dir) 
 CampaignMode read_mode(const TomlTableReader& t) {
   t.only({"name", "operation", "apply_at_m", "duration_s"});
   CampaignMode m;
+  m.line = t.line_of("name");
   m.name = t.string("name");
   check_name(t, m.name);
   t.table("operation");  // present and a table
@@ -291,7 +292,7 @@ simulation::SimulationCase campaign_case(const Campaign& c, const CampaignRun& r
   if (mode.apply_at_m) {
     const double from_s = (*mode.apply_at_m - start_m) / v;
     if (!(from_s >= 0))
-      throw_input_error({.file = c.file.string(), .channel = "mode.apply_at_m"},
+      throw_input_error({.file = c.file.string(), .row = mode.line, .channel = "mode.apply_at_m"},
                         fmt::format("mode {}: expected apply_at_m at or ahead of the line's start_m "
                                     "({:g} m), got {:g} m",
                                     mode.name, start_m, *mode.apply_at_m));

@@ -37,6 +37,7 @@ struct CampaignMode {
   // [operation] from_s = (apply_at_m - start_m) / speed for every speed.
   std::optional<double> apply_at_m;
   std::optional<double> duration_s;  // [s]: replaces the line's run length
+  std::int64_t line = 0;             // of its [[mode]] table, for messages
 };
 
 struct CampaignLine {
