@@ -8,6 +8,7 @@ railval_add_module(acquisition
     src/input_error.cpp
     src/input_files.cpp
     src/line_input.cpp
+    src/memory_record_writer.cpp
     src/number_format.cpp
     src/progress.cpp
     src/record.cpp

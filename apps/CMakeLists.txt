@@ -19,7 +19,8 @@ add_library(railval_commands STATIC
   railval/simulate_command.cpp
   railval/critical_speed_command.cpp
   railval/campaign_command.cpp
-  railval/compare_command.cpp)
+  railval/compare_command.cpp
+  railval/identify_command.cpp)
 target_link_libraries(railval_commands PUBLIC railval_cli_support CLI11::CLI11
   PRIVATE railval::calibration railval::assessment railval::datasets railval::simulation
   railval::validation railval::reports

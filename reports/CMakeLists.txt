@@ -25,6 +25,7 @@ railval_add_module(reports
     src/decimation.cpp
     src/html_escape.cpp
     src/html_report.cpp
+    src/identification_report.cpp
     src/vega_specs.cpp
     ${railval_reports_generated}
   DEPS railval::acquisition railval::validation nlohmann_json::nlohmann_json fmt::fmt)

@@ -9,6 +9,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  libceres-dev  # parameter identification (validation/identification)
   clang libclang-rt-14-dev
   python3-pandas python3-numpy
   chromium  # the reports browser test opens a report headless (tests/reports)

@@ -1,5 +1,6 @@
 # validation: campaigns (run on the task executor: a thread pool, OpenMPI
-# across machines), theory-vs-test comparison and its signal metrics.
+# across machines), theory-vs-test comparison and its signal metrics, and
+# parameter identification (Ceres Solver).
 find_package(MPI REQUIRED COMPONENTS CXX)
 
 railval_add_module(validation
@@ -8,6 +9,10 @@ railval_add_module(validation
     src/campaign_runner.cpp
     src/compare_manifest.cpp
     src/comparison.cpp
+    src/fitted_vehicles.cpp
+    src/identification.cpp
+    src/identification_result.cpp
+    src/identification_setup.cpp
     src/mpi_broadcast.cpp
     src/mpi_executor.cpp
     src/positions.cpp
@@ -16,6 +21,7 @@ railval_add_module(validation
     src/signal_metrics.cpp
     src/spectrum.cpp
     src/task_executor.cpp
+    src/test_record.cpp
     src/vehicle_record.cpp
   DEPS railval::assessment railval::simulation railval::calibration railval::acquisition
     tomlplusplus::tomlplusplus Eigen3::Eigen fmt::fmt Threads::Threads MPI::MPI_CXX)

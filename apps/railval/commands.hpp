@@ -16,5 +16,6 @@ void add_simulate_command(CLI::App& app);        // simulate_command.cpp
 void add_critical_speed_command(CLI::App& app);  // critical_speed_command.cpp
 void add_campaign_command(CLI::App& app);        // campaign_command.cpp
 void add_compare_command(CLI::App& app);         // compare_command.cpp
+void add_identify_command(CLI::App& app);        // identify_command.cpp
 
 }  // namespace railval::app

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   railval::app::add_critical_speed_command(app);
   railval::app::add_campaign_command(app);
   railval::app::add_compare_command(app);
+  railval::app::add_identify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-
 #include "railval/acquisition/atomic_output.hpp"
 #include "railval/acquisition/input_error.hpp"
 #include "railval/acquisition/input_files.hpp"
@@ -11,8 +10,7 @@ namespace railval::app {
 
 namespace fs = std::filesystem;
 
-void check_outputs(std::initializer_list<OutputPath> outputs,
-                   std::initializer_list<fs::path> inputs) {
+void check_outputs(std::span<const OutputPath> outputs, std::initializer_list<fs::path> inputs) {
   for (auto o = outputs.begin(); o != outputs.end(); ++o) {
     if (o->path.empty()) continue;
     acquisition::check_output_path(o->path, o->option);
@@ -27,7 +25,7 @@ void check_outputs(std::initializer_list<OutputPath> outputs,
   }
 }
 
-void refuse_outputs_over_read_inputs(std::initializer_list<OutputPath> outputs) {
+void refuse_outputs_over_read_inputs(std::span<const OutputPath> outputs) {
   for (const OutputPath& o : outputs) {
     if (!o.path.empty()) acquisition::refuse_overwriting_inputs(o.path, {}, o.option);
   }

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <initializer_list>
+#include <span>
 #include <string_view>
 
 namespace railval::app {
@@ -18,9 +19,16 @@ struct OutputPath {
   std::filesystem::path path;  // empty: not asked for, skipped
 };
 
-void check_outputs(std::initializer_list<OutputPath> outputs,
+void check_outputs(std::span<const OutputPath> outputs,
                    std::initializer_list<std::filesystem::path> inputs);
+inline void check_outputs(std::initializer_list<OutputPath> outputs,
+                          std::initializer_list<std::filesystem::path> inputs) {
+  check_outputs(std::span<const OutputPath>(outputs.begin(), outputs.size()), inputs);
+}
 
-void refuse_outputs_over_read_inputs(std::initializer_list<OutputPath> outputs);
+void refuse_outputs_over_read_inputs(std::span<const OutputPath> outputs);
+inline void refuse_outputs_over_read_inputs(std::initializer_list<OutputPath> outputs) {
+  refuse_outputs_over_read_inputs(std::span<const OutputPath>(outputs.begin(), outputs.size()));
+}
 
 }  // namespace railval::app

@@ -155,29 +155,7 @@ void read_record(const TomlTableReader& t, Campaign& c) {
 }
 
 void read_assessment(const TomlTableReader& t, const fs::path& folder, Campaign& c) {
-  t.only({"standard", "profile_file", "vehicle_class", "sections"});
-  if (t.has("standard")) c.assess.standard = t.string("standard");
-  if (t.has("profile_file")) c.assess.profile_file = folder / t.string("profile_file");
-  if (t.has("vehicle_class")) {
-    const std::string v = t.string("vehicle_class");
-    if (v == "freight")
-      c.assess.vehicle_class = assessment::VehicleClass::kFreight;
-    else if (v == "passenger")
-      c.assess.vehicle_class = assessment::VehicleClass::kPassenger;
-    else
-      t.fail("vehicle_class", nullptr, fmt::format("expected freight or passenger, got '{}'", v));
-  }
-  if (t.has("sections")) {
-    const std::string s = t.string("sections");
-    if (s != "line") c.sections_file = folder / s;
-  }
-  try {  // the profile (and its file) now, not in the first run
-    assessment::StandardProfile profile = assessment::builtin_profile(c.assess.standard);
-    if (c.assess.profile_file) assessment::apply_profile_file(profile, c.assess.profile_file->string());
-    if (c.sections_file) assessment::read_sections(*c.sections_file);
-  } catch (const InputError& e) {
-    t.fail(c.sections_file ? "sections" : "standard", nullptr, e.what());
-  }
+  read_assessment_settings(t, folder, c.assess, c.sections_file);
 }
 
 std::vector<CampaignRun> product_runs(const Campaign& c) {
@@ -328,9 +306,41 @@ simulation::SimulationCase campaign_case(const Campaign& c, const CampaignRun& r
   }
 }
 
+void read_assessment_settings(const acquisition::TomlTableReader& t, const fs::path& folder,
+                              assessment::AssessOptions& assess,
+                              std::optional<fs::path>& sections_file) {
+  t.only({"standard", "profile_file", "vehicle_class", "sections"});
+  if (t.has("standard")) assess.standard = t.string("standard");
+  if (t.has("profile_file")) assess.profile_file = folder / t.string("profile_file");
+  if (t.has("vehicle_class")) {
+    const std::string v = t.string("vehicle_class");
+    if (v == "freight")
+      assess.vehicle_class = assessment::VehicleClass::kFreight;
+    else if (v == "passenger")
+      assess.vehicle_class = assessment::VehicleClass::kPassenger;
+    else
+      t.fail("vehicle_class", nullptr, fmt::format("expected freight or passenger, got '{}'", v));
+  }
+  if (t.has("sections")) {
+    const std::string s = t.string("sections");
+    if (s != "line") sections_file = folder / s;
+  }
+  try {  // the profile (and its file) now, not in the first run
+    assessment::StandardProfile profile = assessment::builtin_profile(assess.standard);
+    if (assess.profile_file) assessment::apply_profile_file(profile, assess.profile_file->string());
+    if (sections_file) assessment::read_sections(*sections_file);
+  } catch (const InputError& e) {
+    t.fail(sections_file ? "sections" : "standard", nullptr, e.what());
+  }
+}
+
 std::vector<assessment::Section> campaign_sections(const Campaign& c,
                                                    const simulation::SimulationCase& s) {
   if (c.sections_file) return assessment::read_sections(*c.sections_file);
+  return line_sections(s);
+}
+
+std::vector<assessment::Section> line_sections(const simulation::SimulationCase& s) {
   std::vector<assessment::Section> out;
   double at = 0.0;  // m along the line
   for (const simulation::track::Segment& segment : s.segments) {

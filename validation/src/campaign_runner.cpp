@@ -73,7 +73,7 @@ std::string execute_run(const Campaign& c, const CampaignRun& run, const fs::pat
   {
     const acquisition::InputCapture capture;  // the vehicle files and profiles read
     prepared = std::make_unique<simulation::PreparedCase>(
-        simulation::prepare_case(s, {o.library_dir, o.couplers_dir, o.threads_per_run}, cache));
+        simulation::prepare_case(s, {o.library_dir, o.couplers_dir, o.threads_per_run, {}}, cache));
     for (const fs::path& f : capture.files()) inputs.push_back(f);
   }
   const std::vector<assessment::Section> sections = campaign_sections(c, s);

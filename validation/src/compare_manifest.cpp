@@ -8,9 +8,8 @@
 #include "railval/acquisition/input_error.hpp"
 #include "railval/acquisition/record_io.hpp"
 #include "railval/acquisition/toml_reader.hpp"
-#include "railval/calibration/calibration_toml.hpp"
-#include "railval/calibration/strain_converter.hpp"
 #include "railval/validation/campaign_runner.hpp"
+#include "railval/validation/test_record.hpp"
 #include "railval/validation/vehicle_record.hpp"
 
 namespace railval::validation {
@@ -19,13 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using acquisition::TomlBound;
 using acquisition::TomlTableReader;
-
-bool holds_strain(const acquisition::RecordHeader& h) {
-  for (const acquisition::Channel& c : h.channels)
-    if (c.name.find(".eps_P") != std::string::npos || c.name.find(".eps_Q") != std::string::npos)
-      return true;
-  return false;
-}
 
 }  // namespace
 
@@ -128,21 +120,9 @@ std::vector<ComparedRun> load_compared_runs(const CompareManifest& m, const Camp
       runs.push_back(std::move(r));
     }
     ComparedRun& r = runs[index[key]];
-    acquisition::Record record = acquisition::read_record(test.record);
-    if (holds_strain(record.header)) {
-      if (!test.calibration)
-        throw_input_error({.file = m.file.string(), .row = test.line, .channel = "test.calibration"},
-                          fmt::format("{} holds strain: expected calibration = \"CAL.toml\" to "
-                                      "convert it",
-                                      test.record.string()));
-      calibration::ConvertOptions convert;
-      convert.zero_from_s = test.zero_from_s;
-      convert.progress = false;
-      record = calibration::convert_strain_record(
-                   record, calibration::read_calibration_toml(*test.calibration), convert,
-                   test.record.string())
-                   .record;
-    }
+    acquisition::Record record = read_test_record(
+        test.record, test.calibration, test.zero_from_s,
+        {.file = m.file.string(), .row = test.line, .channel = "test.calibration"});
     r.tests.push_back(std::move(record));
     r.test_names.push_back(test.record.string());
   }

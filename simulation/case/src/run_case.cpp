@@ -35,6 +35,7 @@ PreparedCase prepare_case(const SimulationCase& spec, const CaseOptions& o,
     build.base_dir = c.file.parent_path();
     build.overrides = c.vehicle_overrides;
     build.position_overrides = c.position_overrides;
+    build.loader = o.loader;
     try {
       p.model_ = train::build_train_model(c.formation, build, cache);
     } catch (const std::invalid_argument& e) {
@@ -42,7 +43,8 @@ PreparedCase prepare_case(const SimulationCase& spec, const CaseOptions& o,
     }
   } else {
     p.model_ = train::single_vehicle_train(std::make_shared<const sv::VehicleType>(
-        sv::load_vehicle_type(c.vehicle_file, cache, c.vehicle_overrides)));
+        o.loader ? o.loader(c.vehicle_file, cache, c.vehicle_overrides)
+                 : sv::load_vehicle_type(c.vehicle_file, cache, c.vehicle_overrides)));
   }
 
   train::TrainRunOptions& r = p.options_;

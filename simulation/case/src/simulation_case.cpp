@@ -355,10 +355,20 @@ SimulationCase read_simulation_case(const toml::table& document,
              "expected either vehicle = \"NAME\" (one vehicle) or formation = \"...\" (a train)");
   if (top.has("vehicle")) {
     c.vehicle = top.string("vehicle");
-    try {
-      c.vehicle_file = vehicle::find_in_library(library_dir, c.vehicle);
-    } catch (const InputError& e) {
-      top.fail("vehicle", nullptr, e.what());
+    // A library name, or a vehicle file (a fitted variant) relative to the case.
+    if (c.vehicle.size() > 5 && c.vehicle.ends_with(".toml")) {
+      c.vehicle_file = file.parent_path() / c.vehicle;
+      if (!fs::is_regular_file(c.vehicle_file))
+        top.fail("vehicle", nullptr,
+                 fmt::format("expected a library name or a vehicle file (path relative to the "
+                             "case), got '{}' ({} does not exist)",
+                             c.vehicle, c.vehicle_file.string()));
+    } else {
+      try {
+        c.vehicle_file = vehicle::find_in_library(library_dir, c.vehicle);
+      } catch (const InputError& e) {
+        top.fail("vehicle", nullptr, e.what());
+      }
     }
     for (const char* key : {"record", "external_force", "vehicle_override", "operation"})
       if (top.has(key))

@@ -120,7 +120,8 @@ TrainModel build_train_model(std::string_view formation, const TrainBuildOptions
       auto& type = types[{file->second.string(), overrides.parameters}];
       if (!type)
         type = std::make_shared<const sv::VehicleType>(
-            sv::load_vehicle_type(file->second, cache, overrides));
+            o.loader ? o.loader(file->second, cache, overrides)
+                     : sv::load_vehicle_type(file->second, cache, overrides));
       model.vehicles.push_back({type, f.name, 0.0});
     }
   }

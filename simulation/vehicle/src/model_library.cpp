@@ -209,18 +209,20 @@ void overlay(toml::table& base, const toml::table& top) {
   }
 }
 
-// A library file's tables; a variant (`based_on = "other.toml"`, a file of
-// the same folder) is that file's tables with its own laid over them.
+// A library file's tables; a variant (`based_on = "other.toml"`, a path
+// relative to the variant's folder) is that file's tables with its own laid
+// over them. Each value keeps the file it came from (toml++'s source), so
+// the paths in a base's tables resolve against the base's folder.
 toml::table read_library_tables(const fs::path& file, int depth = 0) {
   toml::table root = acquisition::parse_toml_file(file, "vehicle file");
   if (!root.contains("based_on")) return root;
   const TableReader top(root, file.string(), "");
   const std::string base = top.string("based_on");
-  if (base.empty() || fs::path(base).filename() != fs::path(base) ||
-      !fs::is_regular_file(file.parent_path() / base)) {
-    top.fail(
-        "based_on", nullptr,
-        fmt::format("expected the file name of a vehicle file in the same folder, got '{}'", base));
+  if (base.empty() || !fs::is_regular_file(file.parent_path() / base)) {
+    top.fail("based_on", nullptr,
+             fmt::format("expected a vehicle file (path relative to this file's folder), got '{}' "
+                         "({} does not exist)",
+                         base, (file.parent_path() / base).string()));
   }
   if (depth >= 4) top.fail("based_on", nullptr, "expected at most 4 levels of based_on");
   toml::table merged = read_library_tables(file.parent_path() / base, depth + 1);
@@ -373,6 +375,15 @@ void derive_parameters(VehicleParameters& v) {
       v.model);
 }
 
+// A file a key names, relative to the file that key was written in (a
+// variant's base for a key it inherits).
+fs::path relative_to_key(const TableReader& c, std::string_view k, const fs::path& file,
+                         const std::string& given) {
+  const toml::node* node = c.raw().get(k);
+  const auto& origin = node != nullptr ? node->source().path : nullptr;
+  return (origin ? fs::path(*origin) : file).parent_path() / given;
+}
+
 WheelRailSetup read_contact(const TableReader& c, const std::filesystem::path& file) {
   c.only({"wheel_profile", "rail_profile", "rail_inclination_1_in", "gauge_mm", "gauge_depth_mm",
           "flange_back_mm", "datum_from_back_mm", "wheel_youngs_modulus_Pa", "wheel_poisson_ratio",
@@ -384,7 +395,7 @@ WheelRailSetup read_contact(const TableReader& c, const std::filesystem::path& f
        {std::pair{"wheel_profile", &s.wheel_profile}, std::pair{"rail_profile", &s.rail_profile}}) {
     const std::string given = c.string(k);
     if (given.empty()) c.fail(k, nullptr, "expected a profile file name, got ''");
-    *target = file.parent_path() / given;
+    *target = relative_to_key(c, k, file, given);
     if (!fs::is_regular_file(*target)) {
       c.fail(k, nullptr,
              fmt::format("expected a profile file (path relative to the vehicle file), got '{}' "
@@ -416,7 +427,7 @@ WheelRailSetup read_contact(const TableReader& c, const std::filesystem::path& f
   read_number(c, "shear_modulus_Pa", r, s);
   if (c.has("single_point_table")) {
     const std::string given = c.string("single_point_table");
-    s.single_point_table = file.parent_path() / given;
+    s.single_point_table = relative_to_key(c, "single_point_table", file, given);
     if (given.empty() || !fs::is_regular_file(s.single_point_table)) {
       c.fail("single_point_table", nullptr,
              fmt::format("expected a single-point contact table file (path relative to the "
@@ -558,6 +569,16 @@ std::shared_ptr<const contact::ContactTable> ContactTableCache::get_single_point
   return table;
 }
 
+std::shared_ptr<const contact::Profile> ContactTableCache::profile(const fs::path& file,
+                                                                  contact::ProfileKind kind) {
+  const std::string key = fmt::format("{}:{}", static_cast<int>(kind), file.string());
+  if (keep_profiles_)
+    if (const auto found = profiles_.find(key); found != profiles_.end()) return found->second;
+  auto p = std::make_shared<const contact::Profile>(contact::read_profile(file.string(), kind));
+  if (keep_profiles_) profiles_.emplace(key, p);
+  return p;
+}
+
 namespace {
 
 // The parameters of one template, or an InputError naming the file's template.
@@ -624,10 +645,10 @@ VehicleType build_vehicle_type(const VehicleParameters& given, ContactTableCache
                                                  parsed.template_name, problem));
   }
   const WheelRailSetup& setup = parsed.setup;
-  const contact::Profile wheel =
-      contact::read_profile(setup.wheel_profile.string(), contact::ProfileKind::kWheel);
-  const contact::Profile rail =
-      contact::read_profile(setup.rail_profile.string(), contact::ProfileKind::kRail);
+  const auto wheel_profile = cache.profile(setup.wheel_profile, contact::ProfileKind::kWheel);
+  const auto rail_profile = cache.profile(setup.rail_profile, contact::ProfileKind::kRail);
+  const contact::Profile& wheel = *wheel_profile;
+  const contact::Profile& rail = *rail_profile;
   if (wheel.kind() != contact::ProfileKind::kWheel) {
     throw_input_error({name, 0, "contact.wheel_profile"},
                       fmt::format("expected a wheel profile, got a rail profile ({})",

@@ -436,9 +436,26 @@ TEST(ModelLibraryTest, VariantFilesLayTheirTablesOverTheirBase) {
       "based_on = \"base.toml\"\nname = \"V\"\ndescription = \"\"\n[carbody]\nmass_kg = 1.0\n");
   expect_input_error([&] { read_three_piece_bogie_parameters(dir / "variant.toml"); },
                      {(dir / "base.toml").string(), "'wedges.angle_deg'", "(0, 90) deg"});
-  write_text(dir / "variant.toml", "based_on = \"../base.toml\"\nname = \"V\"\n");
+  write_text(dir / "variant.toml", "based_on = \"../missing.toml\"\nname = \"V\"\n");
   expect_input_error([&] { read_three_piece_bogie_parameters(dir / "variant.toml"); },
-                     {(dir / "variant.toml").string(), "'based_on'", "same folder"});
+                     {(dir / "variant.toml").string(), "'based_on'", "does not exist"});
+
+  // A variant in another folder (a fitted vehicle written next to an
+  // identification's results): based_on is relative to the variant, and the
+  // profiles its base names resolve against the base's folder.
+  fs::create_directories(dir / "fitted");
+  const fs::path relative_base = fs::relative(kVehicles / "c70_loaded.toml", dir / "fitted");
+  write_text(dir / "fitted" / "c70.toml",
+             fmt::format("based_on = \"{}\"\nname = \"C70-fitted\"\n[wedges]\n"
+                         "friction_coefficient = 0.36\n",
+                         relative_base.generic_string()));
+  const VehicleParameters fitted = read_vehicle_parameters(dir / "fitted" / "c70.toml");
+  const VehicleParameters shipped = read_vehicle_parameters(kVehicles / "c70_loaded.toml");
+  EXPECT_EQ(std::get<ThreePieceBogieParameters>(fitted.model).wedge_friction_coefficient, 0.36);
+  EXPECT_EQ(std::get<ThreePieceBogieParameters>(fitted.model).nest_stiffness,
+            std::get<ThreePieceBogieParameters>(shipped.model).nest_stiffness);
+  EXPECT_EQ(fs::weakly_canonical(fitted.setup.wheel_profile),
+            fs::weakly_canonical(shipped.setup.wheel_profile));
 }
 
 // The locomotive's three-axle bogies: offsets from the file, decreasing and

@@ -18,6 +18,7 @@
 
 #include <toml++/toml.h>
 
+#include "railval/acquisition/toml_reader.hpp"
 #include "railval/assessment/assess.hpp"
 #include "railval/assessment/sections.hpp"
 #include "railval/simulation/case/simulation_case.hpp"
@@ -109,6 +110,17 @@ simulation::SimulationCase campaign_case(const Campaign& campaign, const Campaig
 // one per segment of the case's line (on the line's distance, from 0).
 std::vector<assessment::Section> campaign_sections(const Campaign& campaign,
                                                    const simulation::SimulationCase& c);
+// An [assessment] table (standard, profile_file, vehicle_class, sections =
+// "line" or a sections CSV relative to `folder`), checked now: the profile
+// and the sections file are read once.
+void read_assessment_settings(const acquisition::TomlTableReader& table,
+                              const std::filesystem::path& folder,
+                              assessment::AssessOptions& assess,
+                              std::optional<std::filesystem::path>& sections_file);
+
+// One section per segment of the case's line (S1_straight, S2_transition,
+// S3_curve_R600, ...), on the line's distance from 0.
+std::vector<assessment::Section> line_sections(const simulation::SimulationCase& c);
 
 // Everything that defines a run's result besides its input files, as
 // canonical text (the run's fingerprint hashes it with the inputs).

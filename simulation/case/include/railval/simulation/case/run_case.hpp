@@ -20,6 +20,7 @@ struct CaseOptions {
   std::filesystem::path library_dir;   // vehicle library
   std::filesystem::path couplers_dir;  // coupler library
   unsigned threads = 0;                // 0: every core
+  vehicle::VehicleTypeLoader loader;   // empty: each vehicle file is read (load_vehicle_type)
 };
 
 class PreparedCase {

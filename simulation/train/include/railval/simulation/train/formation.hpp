@@ -40,6 +40,7 @@ struct TrainBuildOptions {
   std::filesystem::path base_dir;      // where vehicle files of the formation are resolved
   vehicle::VehicleOverrides overrides;  // every vehicle's (a case's [contact], track support)
   std::vector<PositionOverride> position_overrides;
+  vehicle::VehicleTypeLoader loader;  // empty: load_vehicle_type
 };
 
 // Builds the train; throws std::invalid_argument (unknown names: the message

@@ -7,6 +7,7 @@
 // the key and the expected form.
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -107,8 +108,18 @@ class ContactTableCache {
                                                                 double half_axle_offset);
   std::size_t size() const { return tables_.size(); }
 
+  // The profile of a file, read each time unless keep_profiles is on: then
+  // each file is read once and kept (parameter identification builds the
+  // same vehicles thousands of times; a campaign leaves it off so every run
+  // reads, and so records, its own inputs).
+  std::shared_ptr<const contact::Profile> profile(const std::filesystem::path& file,
+                                                  contact::ProfileKind kind);
+  void set_keep_profiles(bool keep) { keep_profiles_ = keep; }
+
  private:
   std::map<std::string, std::shared_ptr<const contact::ContactTable>> tables_;
+  std::map<std::string, std::shared_ptr<const contact::Profile>> profiles_;
+  bool keep_profiles_ = false;
 };
 
 // Parsing only (no tables built): what a file says. Throws InputError
@@ -129,5 +140,12 @@ VehicleType build_vehicle_type(const VehicleParameters& parameters, ContactTable
 // read_vehicle_parameters, then build_vehicle_type.
 VehicleType load_vehicle_type(const std::filesystem::path& file, ContactTableCache& cache,
                               const VehicleOverrides& overrides = {});
+
+// How a case turns a library file into its vehicle type. Empty:
+// load_vehicle_type (the file is read). Parameter identification passes one
+// that builds from parameters parsed once with its trial values set
+// (validation/fitted_vehicles.hpp), so an evaluation never re-reads a file.
+using VehicleTypeLoader = std::function<VehicleType(
+    const std::filesystem::path& file, ContactTableCache& cache, const VehicleOverrides& overrides)>;
 
 }  // namespace railval::simulation::vehicle

@@ -1,0 +1,154 @@
+// `railval identify SETUP.toml -o RESULT.toml [--fitted-vehicle OUT.toml]
+// [--report OUT.html]`: the setup's parameters fitted so that the theory
+// reproduces its test records (docs/formats.md "Identification setup",
+// "Identification result"), on a pool of threads or over MPI ranks.
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "railval/acquisition/atomic_output.hpp"
+#include "railval/acquisition/input_error.hpp"
+#include "railval/commands.hpp"
+#include "railval/output_guard.hpp"
+#include "railval/reports/identification_report.hpp"
+#include "railval/validation/identification.hpp"
+#include "railval/validation/identification_result.hpp"
+#include "railval/validation/identification_setup.hpp"
+#include "railval/validation/task_executor.hpp"
+
+namespace railval::app {
+namespace {
+
+namespace fs = std::filesystem;
+namespace va = railval::validation;
+
+struct IdentifyCli {
+  std::string setup;
+  std::string output;
+  std::vector<std::string> fitted_vehicles;  // FILE, or TYPE=FILE per fitted type
+  std::string report;
+  std::string library = (fs::path(RAILVAL_SOURCE_DIR) / "datasets" / "vehicles").string();
+  std::string couplers = (fs::path(RAILVAL_SOURCE_DIR) / "datasets" / "couplers").string();
+  unsigned jobs = 1;
+};
+
+// --fitted-vehicle values by type: a bare FILE needs a single fitted type.
+std::map<std::string, fs::path> fitted_files(const IdentifyCli& cli,
+                                             const std::vector<std::string>& types) {
+  std::map<std::string, fs::path> out;
+  for (const std::string& v : cli.fitted_vehicles) {
+    const std::size_t eq = v.find('=');
+    std::string type = eq == std::string::npos ? std::string() : v.substr(0, eq);
+    const fs::path file = eq == std::string::npos ? v : v.substr(eq + 1);
+    if (type.empty()) {
+      if (types.size() != 1)
+        throw InputError(fmt::format("--fitted-vehicle {}: several types are fitted ({}): expected "
+                                     "TYPE=FILE for each",
+                                     v, fmt::join(types, ", ")));
+      type = types.front();
+    }
+    if (std::find(types.begin(), types.end(), type) == types.end())
+      throw InputError(fmt::format("--fitted-vehicle {}: expected a fitted type ({}), got '{}'", v,
+                                   fmt::join(types, ", "), type));
+    out[type] = file;
+  }
+  return out;
+}
+
+void run_identify(const IdentifyCli& cli) {
+  va::MpiSession mpi;  // first: a rank started by mpirun joins the others
+  const bool root = mpi.is_root();
+  std::vector<OutputPath> outputs{{"-o", fs::path(cli.output)}, {"--report", fs::path(cli.report)}};
+  for (const std::string& v : cli.fitted_vehicles)
+    outputs.push_back({"--fitted-vehicle", fs::path(v.substr(v.find('=') + 1))});
+  if (root) check_outputs(outputs, {fs::path(cli.setup)});
+  const va::IdentificationSetup setup = va::read_identification_setup(cli.setup);
+  va::IdentificationOptions o;
+  o.library_dir = cli.library;
+  o.couplers_dir = cli.couplers;
+  o.threads = cli.jobs;
+  if (root) fmt::print(stderr, "reading the runs, the vehicles and the test records ...\n");
+  const va::Identification id(setup, o);
+  if (root) refuse_outputs_over_read_inputs(outputs);
+  const std::map<std::string, fs::path> fitted = fitted_files(cli, id.fitted().fitted_types());
+  if (root)
+    fmt::print(stderr, "{} parameters, {} runs, {} residuals in {} groups{}\n",
+               id.fitted().fit_parameters().size(), setup.runs.size(), id.residual_count(),
+               id.groups().size(),
+               mpi.active() ? fmt::format(", {} MPI ranks x {} threads", mpi.size(), cli.jobs)
+                            : fmt::format(", {} threads", cli.jobs));
+
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  const va::FitProgressFn progress = [&](const va::FitProgress& p) {
+    const std::string line = fmt::format("start {} {:<14} iteration {:>3}  cost {:.6g}  {} evaluations",
+                                         p.start + 1, p.stage, p.iteration, p.cost, p.evaluations);
+    if (terminal)
+      fmt::print(stderr, "\r{:<90}", line);
+    else
+      fmt::print(stderr, "{}\n", line);
+  };
+  const va::IdentificationOutcome outcome = id.fit(mpi, root ? progress : va::FitProgressFn{});
+  if (!root) return;
+  if (terminal) fmt::print(stderr, "\n");
+  const va::FitSummary& f = outcome.fit;
+  if (!f.usable)
+    throw std::runtime_error(fmt::format("the fit gave no usable solution: {}", f.termination));
+  fmt::print("{}\n{}", f.brief(), va::estimates_text(id, f));
+  acquisition::write_file_atomically(cli.output, va::identification_result_toml(id, outcome));
+  fmt::print("written: {}\n", cli.output);
+  for (const auto& [type, file] : fitted) {
+    acquisition::write_file_atomically(file, va::fitted_vehicle_toml(id.fitted(), type, f, file));
+    fmt::print("fitted vehicle {}: {}\n", type, file.string());
+  }
+  if (!cli.report.empty()) {
+    std::vector<double> start, estimate;
+    for (const va::ParameterEstimate& e : f.parameters) {
+      start.push_back(e.start);
+      estimate.push_back(e.estimate);
+    }
+    fmt::print(stderr, "simulating the start and the estimate for the report ...\n");
+    reports::identification_report(
+        setup.title.empty() ? fmt::format("Identification: {}", cli.setup) : setup.title, id,
+        outcome, id.theory_beside_tests(start), id.theory_beside_tests(estimate),
+        {{"setup", cli.setup}, {"runs", std::to_string(setup.runs.size())}})
+        .write(cli.report);
+    fmt::print("report: {}\n", cli.report);
+  }
+}
+
+}  // namespace
+
+void add_identify_command(CLI::App& app) {
+  auto cli = std::make_shared<IdentifyCli>();
+  CLI::App* sub = app.add_subcommand(
+      "identify",
+      "Fit uncertain vehicle parameters (Ceres Solver) so that the simulated runs reproduce the "
+      "test records: estimates with standard errors, correlations and identifiability warnings");
+  sub->add_option("SETUP.toml", cli->setup, "identification setup (docs/formats.md)")->required();
+  sub->add_option("-o,--output", cli->output, "RESULT.toml")->required();
+  sub->add_option("--fitted-vehicle", cli->fitted_vehicles,
+                  "write a variant vehicle file (based_on the library's) with the estimates: "
+                  "FILE when one type is fitted, else TYPE=FILE, repeated");
+  sub->add_option("--report", cli->report, "also write an HTML report");
+  sub->add_option("-j,--jobs", cli->jobs, "simulations at a time in this process")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--library", cli->library, "vehicle library folder")->capture_default_str();
+  sub->add_option("--couplers", cli->couplers, "coupler library folder")->capture_default_str();
+  sub->footer(
+      "Over MPI: mpirun -n 4 railval identify SETUP.toml -o RESULT.toml (each rank runs -j "
+      "simulations at a time).\n\n"
+      "Example:\n"
+      "  railval identify datasets/identification/crh380b_r600.toml -o out/crh380b_fit.toml "
+      "--fitted-vehicle out/crh380b_fitted.toml --report out/crh380b_fit.html -j 2\n");
+  sub->callback([cli] { run_identify(*cli); });
+}
+
+}  // namespace railval::app

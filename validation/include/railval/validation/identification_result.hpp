@@ -1,0 +1,24 @@
+#pragma once
+// RESULT.toml of `railval identify` (docs/formats.md "Identification
+// result"): per parameter its start, estimate, standard error, bounds and
+// whether it sits at a bound; the correlation matrix; the warnings of
+// parameters the data cannot separate; cost before and after, per residual
+// group too; iterations, evaluations, wall time and the solver's
+// termination.
+
+#include <string>
+#include <vector>
+
+#include "railval/validation/fit_solver.hpp"
+#include "railval/validation/identification.hpp"
+
+namespace railval::validation {
+
+std::string identification_result_toml(const Identification& identification,
+                                       const IdentificationOutcome& outcome);
+
+// "wedges.friction_coefficient (C70-loaded, C70-empty)  0.3598 +- 0.0021 (start 0.3, [0.2, 0.5])"
+// per parameter, with " at lower/upper bound" where it sits; then the warnings.
+std::string estimates_text(const Identification& identification, const FitSummary& fit);
+
+}  // namespace railval::validation
