@@ -11,6 +11,7 @@ railval_add_module(validation
     src/mpi_broadcast.cpp
     src/mpi_executor.cpp
     src/positions.cpp
+    src/residual_blocks.cpp
     src/run_stamp.cpp
     src/sample_statistics.cpp
     src/signal_metrics.cpp

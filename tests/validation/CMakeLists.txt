@@ -5,6 +5,7 @@ railval_add_test(validation_tests
     compare_manifest_test.cpp
     comparison_test.cpp
     positions_test.cpp
+    residual_blocks_test.cpp
     sample_statistics_test.cpp
     signal_metrics_test.cpp
     spectrum_test.cpp
