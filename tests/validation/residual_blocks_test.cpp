@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <iomanip>
+#include <sstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -75,6 +77,14 @@ ResidualContext context() {
   return c;
 }
 
+// Records a figure in the test's XML output (--gtest_output=xml), for the
+// validation table of the docs.
+void record(const std::string& key, double value) {
+  std::ostringstream s;
+  s << std::setprecision(10) << value;
+  ::testing::Test::RecordProperty(key, s.str());
+}
+
 std::string message_of(const std::function<void()>& f) {
   try {
     f();
@@ -105,6 +115,7 @@ TEST(RecordResiduals, IdenticalRecordsGiveExactlyZero) {
   EXPECT_EQ(residuals.size(), 2 * 121 + 2001 + 2 + 1 + 1u);
   EXPECT_EQ(residuals.blocks()[3].unit, "dB");
   EXPECT_EQ(residuals.blocks()[5].unit, "kN");
+  EXPECT_NE(residuals.brief().find("time_history W1.L.Q_kN"), std::string::npos);
 
   const Record theory = test;
   const std::vector<double> shifts = residuals.estimate_alignment(theory);
@@ -161,6 +172,9 @@ TEST(RecordResiduals, SpectrumBandResidualIsAmplitudeRatioInDecibels) {
                             context(), kSource);
   const std::vector<double> r = residuals.evaluate(theory);
   ASSERT_EQ(r.size(), 2u);
+  record("band_2Hz_residual", r[0]);
+  record("band_2Hz_expected", 20 * std::log10(ratio) / sigma_dB);
+  record("band_10Hz_residual", r[1]);
   EXPECT_NEAR(r[0], 20 * std::log10(ratio) / sigma_dB, 1e-12);
   EXPECT_NEAR(r[1], 0.0, 1e-12);
 }
@@ -184,6 +198,7 @@ TEST(RecordResiduals, AlignmentFindsADistanceShiftAndTheResidualsVanish) {
       context(), kSource);
   const std::vector<double> unaligned = residuals.evaluate(theory);
   const double shift = residuals.estimate_alignment(theory).at(0);
+  record("shift_m", shift);
   EXPECT_NEAR(shift, d, 0.1 * 0.5);
   EXPECT_EQ(residuals.alignment().at(0), shift);
 
@@ -191,11 +206,15 @@ TEST(RecordResiduals, AlignmentFindsADistanceShiftAndTheResidualsVanish) {
   const double d2y = a1 * std::pow(2 * kPi / l1, 2) + a2 * std::pow(2 * kPi / l2, 2);
   const double bound = dy * std::abs(shift - d) + 0.1 * 0.1 / 8 * d2y + 1e-12;
   const std::vector<double> aligned = residuals.evaluate(theory);
-  double largest_unaligned = 0;
+  double largest_unaligned = 0, largest_aligned = 0;
   for (std::size_t i = 0; i < aligned.size(); ++i) {
     ASSERT_LE(std::abs(aligned[i]), bound) << "grid point " << i;
     largest_unaligned = std::max(largest_unaligned, std::abs(unaligned[i]));
+    largest_aligned = std::max(largest_aligned, std::abs(aligned[i]));
   }
+  record("largest_aligned", largest_aligned);
+  record("bound_aligned", bound);
+  record("largest_unaligned", largest_unaligned);
   EXPECT_GT(largest_unaligned, 1.0);  // without it the lag is several kN
 
   // The exact shift leaves only the interpolation error.
@@ -230,8 +249,13 @@ TEST(RecordResiduals, LowpassRemovesFiftyHertzAndKeepsTheOneHertzDifference) {
   const std::vector<double> grid = filtered.grid(0);
   const std::vector<double> r = filtered.evaluate(theory);
   ASSERT_EQ(r.size(), grid.size());
-  for (std::size_t i = 0; i < r.size(); ++i)
+  double deviation = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
     ASSERT_NEAR(r[i], 0.5 * std::sin(2 * kPi * grid[i]) / sigma, bound) << "t = " << grid[i];
+    deviation = std::max(deviation, std::abs(r[i] - 0.5 * std::sin(2 * kPi * grid[i]) / sigma));
+  }
+  record("largest_deviation", deviation);
+  record("bound", bound);
 
   block.lowpass_Hz = 0;  // unfiltered the 50 Hz difference dominates
   RecordResiduals raw(test, {block}, context(), kSource);
@@ -239,6 +263,7 @@ TEST(RecordResiduals, LowpassRemovesFiftyHertzAndKeepsTheOneHertzDifference) {
   const std::vector<double> rr = raw.evaluate(theory);
   for (std::size_t i = 0; i < rr.size(); ++i)
     worst = std::max(worst, std::abs(rr[i] - 0.5 * std::sin(2 * kPi * grid[i]) / sigma));
+  record("largest_deviation_unfiltered", worst);
   EXPECT_GT(worst, 1.0 / sigma);
 }
 
@@ -259,6 +284,9 @@ TEST(RecordResiduals, IndexBlockGivesTheScaledDerailmentCoefficientResidual) {
   const std::vector<double> r = residuals.evaluate(theory);
   ASSERT_EQ(r.size(), 3u);
   const double qp = 40 / (50 + 20 * std::exp(-50.0));
+  record("qp_residual", r[0]);
+  record("qp_expected", (1 - k) * qp / sigma);
+  record("h_residual", r[2]);
   EXPECT_NEAR(r[0], (1 - k) * qp / sigma, 1e-6 * qp / sigma);
   EXPECT_NEAR(r[1], (1 - k) * 0.2 / sigma, 1e-6 * 0.2 / sigma);
   EXPECT_NEAR(r[2], (1 - k) * 30 / 2.0, 1e-6 * 30 / 2.0);
@@ -333,7 +361,8 @@ TEST(RecordResiduals, TheoryRefusalsNameTheChannelAndTheShortfall) {
   // Distances 100.013 .. 100.013 + 19.7 * 2 = 139.413 m: 10.587 m short of 150.
   Record shorter = make_record(500, 2.0, 19.7, 100.013);
   add(shorter, "W1.L.Q_kN", "kN", [](double, double) { return 0.0; });
-  const std::string m = message_of([&] { residuals.evaluate(shorter); });
+  const std::string m = message_of([&] { residuals.evaluate(shorter, "SIM_run7.h5"); });
+  EXPECT_NE(m.find("SIM_run7.h5"), std::string::npos) << m;
   EXPECT_NE(m.find("distance_m"), std::string::npos) << m;
   EXPECT_NE(m.find("10.587"), std::string::npos) << m;
   EXPECT_THROW(residuals.evaluate(shorter), std::invalid_argument);
@@ -343,6 +372,15 @@ TEST(RecordResiduals, TheoryRefusalsNameTheChannelAndTheShortfall) {
   const std::string n = message_of([&] { residuals.evaluate(nan_theory); });
   EXPECT_NE(n.find("W1.L.Q_kN"), std::string::npos) << n;
   EXPECT_NE(n.find("row 300"), std::string::npos) << n;
+
+  // An index the theory's assessment cannot give (no wheel forces at all).
+  RecordResiduals index(test, {IndexBlock{.index = "derailment_coefficient"}}, context(), kSource);
+  Record no_wheels = make_record(500, 20.0, 19.7, 100.013);
+  add(no_wheels, "CB1.acc_y", "m/s^2", [](double t, double) { return std::sin(2 * kPi * t); });
+  const std::string q = message_of([&] { index.evaluate(no_wheels, "SIM_run7.h5"); });
+  EXPECT_NE(q.find("SIM_run7.h5"), std::string::npos) << q;
+  EXPECT_NE(q.find("derailment_coefficient"), std::string::npos) << q;
+  EXPECT_THROW(index.evaluate(no_wheels), std::invalid_argument);
 }
 
 // Tests that evaluate() is const and thread-safe: two threads evaluating the

@@ -430,7 +430,8 @@ std::vector<double> RecordResiduals::grid(std::size_t block) const {
   return {};
 }
 
-std::vector<double> RecordResiduals::estimate_alignment(const acquisition::Record& theory) {
+std::vector<double> RecordResiduals::estimate_alignment(const acquisition::Record& theory,
+                                                        std::string_view theory_name) {
   std::vector<double> shifts(spec_.size(), 0.0);
   for (std::size_t k = 0; k < spec_.size(); ++k) {
     const auto* b = std::get_if<TimeHistoryBlock>(&spec_[k]);
@@ -438,7 +439,8 @@ std::vector<double> RecordResiduals::estimate_alignment(const acquisition::Recor
     const auto& d = std::get<TimeHistoryData>(data_[k]);
     const auto fail = [&](std::string_view channel, std::string_view what) {
       throw std::invalid_argument(
-          fmt::format("theory: residual block {} (time_history), channel {}: {}", k + 1, channel, what));
+          fmt::format("{}: residual block {} (time_history), channel {}: {}", theory_name, k + 1,
+                      channel, what));
     };
     double weighted = 0, weights = 0;
     std::vector<std::string> why;
@@ -483,7 +485,8 @@ void RecordResiduals::set_alignment(std::vector<double> shifts) {
   shift_ = std::move(shifts);
 }
 
-void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<double> out) const {
+void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<double> out,
+                               std::string_view theory_name) const {
   if (out.size() != size_)
     throw std::invalid_argument(
         fmt::format("residuals: expected an output of {} values, got {}", size_, out.size()));
@@ -494,7 +497,8 @@ void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<doub
     const std::string kind = block_name(spec_[k]);
     const auto fail = [&](std::string_view channel, std::string_view what) {
       throw std::invalid_argument(
-          fmt::format("theory: residual block {} ({}), channel {}: {}", k + 1, kind, channel, what));
+          fmt::format("{}: residual block {} ({}), channel {}: {}", theory_name, k + 1, kind,
+                      channel, what));
     };
     double* r = out.data() + offset_[k];
     if (const auto* b = std::get_if<TimeHistoryBlock>(&spec_[k])) {
@@ -555,7 +559,7 @@ void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<doub
           o.static_axle_load_kN =
               record_static_axle_load_kN(theory.header).value_or(test_axle_load_kN_);
         try {
-          assessed = assessment::assess_record(theory, o, context_.sections, "theory");
+          assessed = assessment::assess_record(theory, o, context_.sections, std::string(theory_name));
         } catch (const InputError& e) {
           fail(b.index, fmt::format("assessment: {}", e.what()));
         }
@@ -571,9 +575,10 @@ void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<doub
   }
 }
 
-std::vector<double> RecordResiduals::evaluate(const acquisition::Record& theory) const {
+std::vector<double> RecordResiduals::evaluate(const acquisition::Record& theory,
+                                              std::string_view theory_name) const {
   std::vector<double> r(size_);
-  evaluate(theory, r);
+  evaluate(theory, r, theory_name);
   return r;
 }
 

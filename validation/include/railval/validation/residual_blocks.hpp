@@ -23,6 +23,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -151,18 +152,22 @@ class RecordResiduals {
   // shifts, one per block given [abscissa unit]. Throws std::invalid_argument
   // naming block and channel where no channel gives a shift (a constant
   // signal, the peak at ±max_shift) or as evaluate() for the theory.
-  std::vector<double> estimate_alignment(const acquisition::Record& theory);
+  std::vector<double> estimate_alignment(const acquisition::Record& theory,
+                                         std::string_view theory_name = "theory");
   // One shift per block given [abscissa unit]; |shift| <= max_shift, 0 where
   // max_shift = 0 (std::invalid_argument otherwise).
   void set_alignment(std::vector<double> shifts);
   const std::vector<double>& alignment() const { return shift_; }
 
   // (theory - test) / sigma into out (size() values). Throws
-  // std::invalid_argument naming the channel when the theory lacks a channel,
+  // std::invalid_argument naming `theory_name` (the simulation, for
+  // messages), the block and the channel when the theory lacks a channel,
   // does not cover the grid (by how much), is not strictly increasing on the
   // abscissa there or has non-finite values, or an index it cannot give.
-  void evaluate(const acquisition::Record& theory, std::span<double> out) const;
-  std::vector<double> evaluate(const acquisition::Record& theory) const;
+  void evaluate(const acquisition::Record& theory, std::span<double> out,
+                std::string_view theory_name = "theory") const;
+  std::vector<double> evaluate(const acquisition::Record& theory,
+                               std::string_view theory_name = "theory") const;
 
   // One line per block: kind, name, count, sigma.
   std::string brief() const;
