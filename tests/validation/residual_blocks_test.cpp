@@ -155,8 +155,8 @@ TEST(RecordResiduals, ConstantOffsetGivesOffsetOverSigma) {
 // quadratic in the signal: the ratio is exact to rounding (1e-12 dB).
 TEST(RecordResiduals, SpectrumBandResidualIsAmplitudeRatioInDecibels) {
   const double ratio = 1.6, sigma_dB = 2.0;
-  auto make = [](double a2) {
-    Record r = make_record(512, 16.0);
+  auto make = [](double a2, double fs_Hz = 512) {
+    Record r = make_record(fs_Hz, 16.0);
     add(r, "CB1.acc_y", "m/s^2", [=](double t, double) {
       return a2 * std::sin(2 * kPi * 2 * t + 0.3) + 0.2 * std::sin(2 * kPi * 10 * t);
     });
@@ -177,6 +177,15 @@ TEST(RecordResiduals, SpectrumBandResidualIsAmplitudeRatioInDecibels) {
   record("band_10Hz_residual", r[1]);
   EXPECT_NEAR(r[0], 20 * std::log10(ratio) / sigma_dB, 1e-12);
   EXPECT_NEAR(r[1], 0.0, 1e-12);
+
+  // A theory sampled at 1024 Hz is transformed on its own rate (2048-sample
+  // segments, the same 0.5 Hz bins and 2 s segments): the band powers of
+  // whole-cycle sines do not depend on the rate, the discrete sums equal
+  // their closed forms to rounding (1e-9 dB allows for 1e-10 relative).
+  const std::vector<double> fine = residuals.evaluate(make(0.5 * ratio, 1024));
+  EXPECT_NEAR(fine[0], 20 * std::log10(ratio) / sigma_dB, 1e-9);
+  EXPECT_NEAR(fine[1], 0.0, 1e-9);
+  record("band_2Hz_residual_1024Hz_theory", fine[0]);
 }
 
 // Tests alignment: a theory that lags the test by d along the distance,
