@@ -339,6 +339,12 @@ TEST(RecordResiduals, RefusalsNameTheRecordAndTheChannel) {
   expect(refusal(IndexBlock{.index = "derailment_coefficient", .section = "S9_curve"}),
          "derailment_coefficient", "section");
 
+  Record empty;
+  empty.add_channel({"time_s", "s"}, {});
+  const std::string e = message_of(
+      [&] { RecordResiduals(empty, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}}}, context(), kSource); });
+  expect(e, "time_s", "expected at least 2 samples, got 0");
+
   Record holed = test;
   holed.column("W1.L.Q_kN")[700] = std::nan("");  // t = 1.4 s, distance 127.6 m
   expect([&] {

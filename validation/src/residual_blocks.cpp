@@ -301,6 +301,9 @@ RecordResiduals::RecordResiduals(const acquisition::Record& test, std::vector<Re
     throw_input_error({.file = source_, .channel = acquisition::kTimeChannel},
                       "expected the time base, not found");
   const std::vector<double>& time = test.column(acquisition::kTimeChannel);
+  if (time.size() < 2)
+    throw_input_error({.file = source_, .channel = acquisition::kTimeChannel},
+                      fmt::format("expected at least 2 samples, got {}", time.size()));
 
   std::optional<assessment::AssessmentResult> assessed;  // the test, once, if an index block asks
   shift_.assign(spec_.size(), 0.0);
