@@ -6,8 +6,8 @@
 #include <cstring>
 #include <functional>
 #include <iomanip>
-#include <sstream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -101,8 +101,13 @@ TEST(RecordResiduals, IdenticalRecordsGiveExactlyZero) {
   const Record test = wheelset_record(1.0);
   const std::vector<ResidualBlock> blocks = {
       TimeHistoryBlock{.channels = {"W1.L.Q_kN", "W1.L.P_kN"}, .from = 110, .to = 170, .step = 0.5},
-      TimeHistoryBlock{.channels = {"CB1.acc_y"}, .abscissa = "time_s", .step = 0.01,
-                       .lowpass_Hz = 5, .remove_mean = true, .sigma = 0.05, .max_shift = 0.2},
+      TimeHistoryBlock{.channels = {"CB1.acc_y"},
+                       .abscissa = "time_s",
+                       .step = 0.01,
+                       .lowpass_Hz = 5,
+                       .remove_mean = true,
+                       .sigma = 0.05,
+                       .max_shift = 0.2},
       SpectrumBlock{.channel = "CB1.acc_y", .bands_Hz = {{1, 2}, {5, 10}}, .sigma_dB = 3},
       IndexBlock{.index = "derailment_coefficient", .sigma = 0.05},
       IndexBlock{.index = "axle_lateral_force", .item = "W1", .sigma = 2}};
@@ -119,7 +124,7 @@ TEST(RecordResiduals, IdenticalRecordsGiveExactlyZero) {
 
   const Record theory = test;
   const std::vector<double> shifts = residuals.estimate_alignment(theory);
-  EXPECT_EQ(shifts[0], 0.0);              // max_shift 0: not estimated
+  EXPECT_EQ(shifts[0], 0.0);                 // max_shift 0: not estimated
   EXPECT_NEAR(shifts[1], 0.0, 1e-3 * 0.01);  // identical: the correlation peaks at lag 0
   residuals.set_alignment(std::vector<double>(blocks.size(), 0.0));
   const std::vector<double> r = residuals.evaluate(theory);
@@ -140,9 +145,9 @@ TEST(RecordResiduals, ConstantOffsetGivesOffsetOverSigma) {
   EXPECT_EQ(plain.size(), 789u);
   for (double r : plain.evaluate(theory)) ASSERT_NEAR(r, c / sigma, 1e-13);
 
-  RecordResiduals fluct(test, {TimeHistoryBlock{.channels = {"W1.L.P_kN"}, .remove_mean = true,
-                                                .sigma = sigma}},
-                        context(), kSource);
+  RecordResiduals fluct(
+      test, {TimeHistoryBlock{.channels = {"W1.L.P_kN"}, .remove_mean = true, .sigma = sigma}},
+      context(), kSource);
   for (double r : fluct.evaluate(theory)) ASSERT_NEAR(r, 0.0, 1e-12);
 }
 
@@ -195,15 +200,19 @@ TEST(RecordResiduals, SpectrumBandResidualIsAmplitudeRatioInDecibels) {
 // max|y'| |d_est - d| (the shift error) + h^2/8 max|y''| (linear
 // interpolation on the 0.1 m samples, h = 0.1 m).
 TEST(RecordResiduals, AlignmentFindsADistanceShiftAndTheResidualsVanish) {
-  const double d = 1.27;  // [m], not a whole number of samples
+  const double d = 1.27;                            // [m], not a whole number of samples
   const double a1 = 10, l1 = 23, a2 = 4, l2 = 7.3;  // amplitudes [kN], wavelengths [m]
-  auto y = [=](double x) { return a1 * std::sin(2 * kPi * x / l1) + a2 * std::sin(2 * kPi * x / l2 + 0.4); };
-  Record test = make_record(200, 20.0), theory = make_record(200, 20.0);  // 0.1 m samples, 100..500 m
+  auto y = [=](double x) {
+    return a1 * std::sin(2 * kPi * x / l1) + a2 * std::sin(2 * kPi * x / l2 + 0.4);
+  };
+  Record test = make_record(200, 20.0),
+         theory = make_record(200, 20.0);  // 0.1 m samples, 100..500 m
   add(test, "W1.L.Q_kN", "kN", [&](double, double x) { return y(x); });
   add(theory, "W1.L.Q_kN", "kN", [&](double, double x) { return y(x - d); });
   RecordResiduals residuals(
-      test, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}, .from = 120, .to = 470, .step = 0.5,
-                              .max_shift = 3}},
+      test,
+      {TimeHistoryBlock{
+          .channels = {"W1.L.Q_kN"}, .from = 120, .to = 470, .step = 0.5, .max_shift = 3}},
       context(), kSource);
   const std::vector<double> unaligned = residuals.evaluate(theory);
   const double shift = residuals.estimate_alignment(theory).at(0);
@@ -248,8 +257,13 @@ TEST(RecordResiduals, LowpassRemovesFiftyHertzAndKeepsTheOneHertzDifference) {
     return r;
   };
   const Record test = make(3, 2, 0), theory = make(3.5, 0.5, 1);
-  TimeHistoryBlock block{.channels = {"CB1.acc_y"}, .abscissa = "time_s", .from = 2, .to = 8,
-                         .step = 0.006, .lowpass_Hz = 20, .sigma = sigma};  // 0.3 cycles of 50 Hz
+  TimeHistoryBlock block{.channels = {"CB1.acc_y"},
+                         .abscissa = "time_s",
+                         .from = 2,
+                         .to = 8,
+                         .step = 0.006,
+                         .lowpass_Hz = 20,
+                         .sigma = sigma};  // 0.3 cycles of 50 Hz
   RecordResiduals filtered(test, {block}, context(), kSource);
   const auto filter = assessment::butterworth_lowpass(4, 20, kFs);
   const double g1 = std::norm(filter.response(1, kFs)), g50 = std::norm(filter.response(50, kFs));
@@ -330,8 +344,9 @@ TEST(RecordResiduals, RefusalsNameTheRecordAndTheChannel) {
          "Nyquist");
   expect(refusal(SpectrumBlock{.channel = "CB1.acc_y", .bands_Hz = {{1, 2}}, .sigma_dB = -1}),
          "CB1.acc_y", "sigma_dB: expected");
-  expect(refusal(SpectrumBlock{.channel = "CB1.acc_y", .bands_Hz = {{1, 2}}, .from_s = 0, .to_s = 1}),
-         "CB1.acc_y", "expected at least");  // 1 s is shorter than one 2 s segment
+  expect(
+      refusal(SpectrumBlock{.channel = "CB1.acc_y", .bands_Hz = {{1, 2}}, .from_s = 0, .to_s = 1}),
+      "CB1.acc_y", "expected at least");  // 1 s is shorter than one 2 s segment
   expect(refusal(IndexBlock{.index = "wheel_unloading_rate"}), "wheel_unloading_rate",
          "wheel_load_reduction_rate");  // the names assess uses are listed
   expect(refusal(IndexBlock{.index = "sperling_vertical"}), "sperling_vertical",
@@ -341,34 +356,39 @@ TEST(RecordResiduals, RefusalsNameTheRecordAndTheChannel) {
 
   Record empty;
   empty.add_channel({"time_s", "s"}, {});
-  const std::string e = message_of(
-      [&] { RecordResiduals(empty, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}}}, context(), kSource); });
+  const std::string e = message_of([&] {
+    RecordResiduals(empty, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}}}, context(), kSource);
+  });
   expect(e, "time_s", "expected at least 2 samples, got 0");
 
   Record holed = test;
   holed.column("W1.L.Q_kN")[700] = std::nan("");  // t = 1.4 s, distance 127.6 m
-  expect([&] {
-    try {
-      RecordResiduals(holed, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}}}, context(), kSource);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no InputError)");
-  }(), "W1.L.Q_kN", "row 700");
+  expect(
+      [&] {
+        try {
+          RecordResiduals(holed, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}}}, context(), kSource);
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+        return std::string("(no InputError)");
+      }(),
+      "W1.L.Q_kN", "row 700");
   // Outside the window the hole does not matter; low-passed it would.
   EXPECT_NO_THROW(RecordResiduals(holed, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}, .from = 140}},
                                   context(), kSource));
-  EXPECT_THROW(RecordResiduals(holed, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}, .from = 140,
-                                                        .lowpass_Hz = 20}},
-                               context(), kSource),
-               InputError);
+  EXPECT_THROW(
+      RecordResiduals(holed,
+                      {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}, .from = 140, .lowpass_Hz = 20}},
+                      context(), kSource),
+      InputError);
 }
 
 // Tests the refusals of the theory side: std::invalid_argument naming the
 // channel, and for a short theory by how much it falls short.
 TEST(RecordResiduals, TheoryRefusalsNameTheChannelAndTheShortfall) {
   const Record test = wheelset_record(1.0);
-  RecordResiduals residuals(test, {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}, .from = 110, .to = 150}},
+  RecordResiduals residuals(test,
+                            {TimeHistoryBlock{.channels = {"W1.L.Q_kN"}, .from = 110, .to = 150}},
                             context(), kSource);
   Record lacking = make_record(500, 4.0, 19.7, 100.013);
   EXPECT_NE(message_of([&] { residuals.evaluate(lacking); }).find("W1.L.Q_kN"), std::string::npos);

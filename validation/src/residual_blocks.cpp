@@ -44,9 +44,10 @@ std::string uniform_rate(const std::vector<double>& t, std::size_t lo, std::size
   for (std::size_t i = lo + 1; i <= hi; ++i) {
     const double step = t[i] - t[i - 1];
     if (!(std::abs(step - dt) <= tolerance * dt))
-      return fmt::format("expected a uniform time step of {} s (within {} %) for filtering and "
-                         "spectra, got {} s at sample {} (time {} s)",
-                         dt, 100 * tolerance, step, i, t[i]);
+      return fmt::format(
+          "expected a uniform time step of {} s (within {} %) for filtering and "
+          "spectra, got {} s at sample {} (time {} s)",
+          dt, 100 * tolerance, step, i, t[i]);
   }
   fs_Hz = 1.0 / dt;
   return {};
@@ -60,8 +61,8 @@ std::string stretch(const std::vector<double>& x, double a, double b, std::size_
   std::size_t k = 0;
   while (k < x.size() && !(x[k] >= a)) ++k;
   if (k == x.size())
-    return fmt::format("does not reach the grid's start {} {}: it ends at {} {} ({:.6g} {} short)", a,
-                       unit, x.back(), unit, a - x.back(), unit);
+    return fmt::format("does not reach the grid's start {} {}: it ends at {} {} ({:.6g} {} short)",
+                       a, unit, x.back(), unit, a - x.back(), unit);
   if (x[k] > a) {
     if (k == 0)
       return fmt::format("starts {:.6g} {} after the grid's start (expected <= {} {}, got {} {})",
@@ -79,9 +80,10 @@ std::string stretch(const std::vector<double>& x, double a, double b, std::size_
   hi = std::max(m, lo + 1);
   for (std::size_t i = lo + 1; i <= hi; ++i)
     if (!(x[i] > x[i - 1]))
-      return fmt::format("expected a strictly increasing abscissa over the grid, got {} {} after "
-                         "{} {} at row {}",
-                         x[i], unit, x[i - 1], unit, i);
+      return fmt::format(
+          "expected a strictly increasing abscissa over the grid, got {} {} after "
+          "{} {} at row {}",
+          x[i], unit, x[i - 1], unit, i);
   return {};
 }
 
@@ -143,8 +145,8 @@ std::string indices_given(const assessment::AssessmentResult& r) {
   std::vector<std::string> seen;
   for (const assessment::IndexRow& row : r.rows) {
     if (!std::isfinite(row.value)) continue;
-    const std::string key =
-        row.index + "/" + (row.item.empty() ? "" : row.item) + (row.section.empty() ? "" : "/" + row.section);
+    const std::string key = row.index + "/" + (row.item.empty() ? "" : row.item) +
+                            (row.section.empty() ? "" : "/" + row.section);
     if (std::find(seen.begin(), seen.end(), key) == seen.end()) seen.push_back(key);
   }
   return seen.empty() ? "none" : fmt::format("{}", fmt::join(seen, ", "));
@@ -163,7 +165,8 @@ std::string block_name(const ResidualBlock& b) {
 
 // What a block is about, for messages: its channels, channel or index.
 std::string block_subject(const ResidualBlock& b) {
-  if (const auto* t = std::get_if<TimeHistoryBlock>(&b)) return fmt::format("{}", fmt::join(t->channels, ","));
+  if (const auto* t = std::get_if<TimeHistoryBlock>(&b))
+    return fmt::format("{}", fmt::join(t->channels, ","));
   if (const auto* s = std::get_if<SpectrumBlock>(&b)) return s->channel;
   return std::get<IndexBlock>(b).index;
 }
@@ -184,9 +187,10 @@ class ChannelValues {
     if (lowpass_Hz <= 0) return true;
     for (std::size_t i = 0; i < raw.size(); ++i)
       if (!std::isfinite(raw[i])) {
-        why = fmt::format("expected finite values to low-pass (a filter spreads a NaN), got {} at "
-                          "row {}",
-                          raw[i], i);
+        why = fmt::format(
+            "expected finite values to low-pass (a filter spreads a NaN), got {} at "
+            "row {}",
+            raw[i], i);
         return false;
       }
     const std::vector<double>& t = r.column(acquisition::kTimeChannel);
@@ -198,8 +202,8 @@ class ChannelValues {
                         lowpass_Hz);
       return false;
     }
-    filtered_ = assessment::filtfilt(assessment::butterworth_lowpass(kLowpassOrder, lowpass_Hz, fs),
-                                     raw);
+    filtered_ =
+        assessment::filtfilt(assessment::butterworth_lowpass(kLowpassOrder, lowpass_Hz, fs), raw);
     values_ = &filtered_;
     return true;
   }
@@ -261,8 +265,10 @@ std::string TimeHistoryBlock::validate() const {
   if (std::isnan(from) || std::isnan(to) || !(from < to))
     return fmt::format("from, to: expected from < to, got {}", range(from, to));
   if (!(lowpass_Hz >= 0) || !std::isfinite(lowpass_Hz))
-    return fmt::format("lowpass_Hz: expected a finite frequency >= 0 (0: none), got {}", lowpass_Hz);
-  if (!finite_positive(sigma)) return fmt::format("sigma: expected a finite number > 0, got {}", sigma);
+    return fmt::format("lowpass_Hz: expected a finite frequency >= 0 (0: none), got {}",
+                       lowpass_Hz);
+  if (!finite_positive(sigma))
+    return fmt::format("sigma: expected a finite number > 0, got {}", sigma);
   if (!(max_shift >= 0) || !std::isfinite(max_shift))
     return fmt::format("max_shift: expected a finite number >= 0, got {}", max_shift);
   return {};
@@ -284,12 +290,14 @@ std::string SpectrumBlock::validate() const {
 
 std::string IndexBlock::validate() const {
   if (std::find(std::begin(kIndexNames), std::end(kIndexNames), index) == std::end(kIndexNames))
-    return fmt::format("index: expected one of {}, got \"{}\"", fmt::join(kIndexNames, ", "), index);
+    return fmt::format("index: expected one of {}, got \"{}\"", fmt::join(kIndexNames, ", "),
+                       index);
   if (section.empty()) return "section: expected a section label or \"all\", got none";
   if (statistic != "maximum")
     return fmt::format("statistic: expected \"maximum\" (the governing value), got \"{}\"",
                        statistic);
-  if (!finite_positive(sigma)) return fmt::format("sigma: expected a finite number > 0, got {}", sigma);
+  if (!finite_positive(sigma))
+    return fmt::format("sigma: expected a finite number > 0, got {}", sigma);
   return {};
 }
 
@@ -319,7 +327,8 @@ RecordResiduals::RecordResiduals(const acquisition::Record& test, std::vector<Re
       fail(block_subject(spec_[k]), why);
 
     if (const auto* b = std::get_if<TimeHistoryBlock>(&spec_[k])) {
-      if (!test.header.has(b->abscissa)) fail(b->abscissa, "expected the abscissa channel, not found");
+      if (!test.header.has(b->abscissa))
+        fail(b->abscissa, "expected the abscissa channel, not found");
       const std::vector<double>& x = test.column(b->abscissa);
       const std::string unit = test.header.channels[*test.header.find(b->abscissa)].unit;
       const double start = std::max(b->from, x.front());
@@ -348,13 +357,15 @@ RecordResiduals::RecordResiduals(const acquisition::Record& test, std::vector<Re
       }
       data_.emplace_back(std::move(d));
     } else if (const auto* s = std::get_if<SpectrumBlock>(&spec_[k])) {
-      if (!test.header.has(s->channel)) fail(s->channel, "expected the channel in the record, not found");
+      if (!test.header.has(s->channel))
+        fail(s->channel, "expected the channel in the record, not found");
       SpectrumData d;
       std::size_t lo = 0, hi = 0;
       if (!time_rows(time, s->from_s, s->to_s, 0.0, lo, hi) || hi <= lo)
-        fail(acquisition::kTimeChannel,
-             fmt::format("expected at least 2 samples in the time window {} s, the test covers {} s",
-                         range(s->from_s, s->to_s), range(time.front(), time.back())));
+        fail(
+            acquisition::kTimeChannel,
+            fmt::format("expected at least 2 samples in the time window {} s, the test covers {} s",
+                        range(s->from_s, s->to_s), range(time.front(), time.back())));
       double fs = 0;
       if (std::string why = uniform_rate(time, lo, hi, tolerance, fs); !why.empty())
         fail(acquisition::kTimeChannel, why);
@@ -385,8 +396,8 @@ RecordResiduals::RecordResiduals(const acquisition::Record& test, std::vector<Re
                            range(f1, f2), p));
         d.test_dB.push_back(10 * std::log10(p));
       }
-      info_.push_back({"spectrum " + s->channel, kind, size_, s->bands_Hz.size(), "dB", k,
-                       s->sigma_dB});
+      info_.push_back(
+          {"spectrum " + s->channel, kind, size_, s->bands_Hz.size(), "dB", k, s->sigma_dB});
       size_ += s->bands_Hz.size();
       data_.emplace_back(std::move(d));
     } else {
@@ -418,9 +429,9 @@ RecordResiduals::RecordResiduals(const acquisition::Record& test, std::vector<Re
                                   "test's assessment, got none (it gives {})",
                                   b.index, b.section, b.item.empty() ? "" : " for item " + b.item,
                                   indices_given(*assessed)));
-      info_.push_back({fmt::format("index {} {}{}", b.index, b.section,
-                                   b.item.empty() ? "" : " " + b.item),
-                       kind, size_, 1, d.unit, k, b.sigma});
+      info_.push_back(
+          {fmt::format("index {} {}{}", b.index, b.section, b.item.empty() ? "" : " " + b.item),
+           kind, size_, 1, d.unit, k, b.sigma});
       size_ += 1;
       data_.emplace_back(std::move(d));
     }
@@ -456,10 +467,11 @@ std::vector<double> RecordResiduals::estimate_alignment(const acquisition::Recor
         weighted += e.correlation * e.shift;
         weights += e.correlation;
       } else {
-        why.push_back(fmt::format("{}: {}", b->channels[c],
-                                  e.ok ? (e.at_limit ? fmt::format("peak at the limit ±{}", b->max_shift)
-                                                     : fmt::format("correlation {} <= 0", e.correlation))
-                                       : e.message));
+        why.push_back(
+            fmt::format("{}: {}", b->channels[c],
+                        e.ok ? (e.at_limit ? fmt::format("peak at the limit ±{}", b->max_shift)
+                                           : fmt::format("correlation {} <= 0", e.correlation))
+                             : e.message));
       }
     }
     if (!(weights > 0))
@@ -474,16 +486,18 @@ std::vector<double> RecordResiduals::estimate_alignment(const acquisition::Recor
 
 void RecordResiduals::set_alignment(std::vector<double> shifts) {
   if (shifts.size() != spec_.size())
-    throw std::invalid_argument(fmt::format("alignment: expected one shift per residual block ({}), "
-                                            "got {}",
-                                            spec_.size(), shifts.size()));
+    throw std::invalid_argument(
+        fmt::format("alignment: expected one shift per residual block ({}), "
+                    "got {}",
+                    spec_.size(), shifts.size()));
   for (std::size_t k = 0; k < spec_.size(); ++k) {
     const auto* b = std::get_if<TimeHistoryBlock>(&spec_[k]);
     const double limit = b ? b->max_shift : 0.0;
     if (!(std::abs(shifts[k]) <= limit))
-      throw std::invalid_argument(fmt::format("alignment: residual block {}: expected a shift within "
-                                              "±{} (max_shift), got {}",
-                                              k + 1, limit, shifts[k]));
+      throw std::invalid_argument(
+          fmt::format("alignment: residual block {}: expected a shift within "
+                      "±{} (max_shift), got {}",
+                      k + 1, limit, shifts[k]));
   }
   shift_ = std::move(shifts);
 }
@@ -499,9 +513,8 @@ void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<doub
   for (std::size_t k = 0; k < spec_.size(); ++k) {
     const std::string kind = block_name(spec_[k]);
     const auto fail = [&](std::string_view channel, std::string_view what) {
-      throw std::invalid_argument(
-          fmt::format("{}: residual block {} ({}), channel {}: {}", theory_name, k + 1, kind,
-                      channel, what));
+      throw std::invalid_argument(fmt::format("{}: residual block {} ({}), channel {}: {}",
+                                              theory_name, k + 1, kind, channel, what));
     };
     double* r = out.data() + offset_[k];
     if (const auto* b = std::get_if<TimeHistoryBlock>(&spec_[k])) {
@@ -523,9 +536,10 @@ void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<doub
       const double half = 0.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1);
       if (t.front() > d.start_s + half || t.back() < d.end_s - half)
         fail(acquisition::kTimeChannel,
-             fmt::format("expected the test's time window {} s, the theory covers {} s ({:.6g} s short)",
-                         range(d.start_s, d.end_s), range(t.front(), t.back()),
-                         std::max(t.front() - d.start_s, d.end_s - t.back())));
+             fmt::format(
+                 "expected the test's time window {} s, the theory covers {} s ({:.6g} s short)",
+                 range(d.start_s, d.end_s), range(t.front(), t.back()),
+                 std::max(t.front() - d.start_s, d.end_s - t.back())));
       std::size_t lo = 0, hi = 0;
       time_rows(t, d.start_s, d.end_s, half * (1 - 1e-9), lo, hi);
       double fs = 0;
@@ -562,7 +576,8 @@ void RecordResiduals::evaluate(const acquisition::Record& theory, std::span<doub
           o.static_axle_load_kN =
               record_static_axle_load_kN(theory.header).value_or(test_axle_load_kN_);
         try {
-          assessed = assessment::assess_record(theory, o, context_.sections, std::string(theory_name));
+          assessed =
+              assessment::assess_record(theory, o, context_.sections, std::string(theory_name));
         } catch (const InputError& e) {
           fail(b.index, fmt::format("assessment: {}", e.what()));
         }

@@ -71,8 +71,9 @@ struct TimeHistoryBlock {
 // record's PSD taken on its own sample rate over the same time window.
 struct SpectrumBlock {
   std::string channel{};
-  std::vector<std::pair<double, double>> bands_Hz{};  // [f_low, f_high), 0 < f_low < f_high <= Nyquist
-  double from_s = -kUnbounded, to_s = kUnbounded;   // time window [s] on time_s; clipped to the test
+  std::vector<std::pair<double, double>>
+      bands_Hz{};                                  // [f_low, f_high), 0 < f_low < f_high <= Nyquist
+  double from_s = -kUnbounded, to_s = kUnbounded;  // time window [s] on time_s; clipped to the test
   WelchOptions welch{};
   double sigma_dB = 1;  // [dB], > 0
 
@@ -89,7 +90,7 @@ struct IndexBlock {
   // wheel_lift [s], derailment_impulse [s].
   std::string index{};
   std::string section = "all";  // a section label of the context, or "all" (every row)
-  std::string item{};           // "W1.L", "W1", "CB1": that item only; empty: the largest over items
+  std::string item{};  // "W1.L", "W1", "CB1": that item only; empty: the largest over items
   std::string statistic = "maximum";  // the governing value; the only statistic assess gives
   double sigma = 1;                   // [index unit], > 0
 
@@ -97,20 +98,21 @@ struct IndexBlock {
 };
 
 // The index names assess_record writes (assess.hpp, IndexRow::index).
-inline constexpr const char* kIndexNames[] = {
-    "derailment_coefficient", "wheel_load_reduction_rate", "axle_lateral_force",
-    "sperling_lateral",       "sperling_vertical",         "wheel_lift",
-    "derailment_impulse"};
+inline constexpr const char* kIndexNames[] = {"derailment_coefficient", "wheel_load_reduction_rate",
+                                              "axle_lateral_force",     "sperling_lateral",
+                                              "sperling_vertical",      "wheel_lift",
+                                              "derailment_impulse"};
 
 using ResidualBlock = std::variant<TimeHistoryBlock, SpectrumBlock, IndexBlock>;
 
 // Where one (sub-)block lies in the residual vector: one entry per channel
 // of a time-history block, one per spectrum block, one per index block.
 struct ResidualBlockInfo {
-  std::string name;  // "time_history W1.L.Q_kN", "spectrum CB1.acc_y", "index derailment_coefficient all"
-  std::string kind;  // "time_history", "spectrum" or "index"
+  std::string
+      name;  // "time_history W1.L.Q_kN", "spectrum CB1.acc_y", "index derailment_coefficient all"
+  std::string kind;                   // "time_history", "spectrum" or "index"
   std::size_t offset = 0, count = 0;  // residuals [offset, offset + count)
-  std::string unit;   // of theory and test before dividing by sigma (channel unit, "dB", index unit)
+  std::string unit;  // of theory and test before dividing by sigma (channel unit, "dB", index unit)
   std::size_t block = 0;  // index of the ResidualBlock it comes from
   double sigma = 1;       // [unit]
 };
@@ -178,8 +180,8 @@ class RecordResiduals {
     std::vector<std::vector<double>> values;  // per channel, test on the grid (mean removed)
   };
   struct SpectrumData {
-    double start_s = 0, end_s = 0;         // the clipped window [s]
-    std::vector<double> test_dB;           // 10 log10 P_test per band
+    double start_s = 0, end_s = 0;  // the clipped window [s]
+    std::vector<double> test_dB;    // 10 log10 P_test per band
   };
   struct IndexData {
     double test = 0;  // governing value of the test
