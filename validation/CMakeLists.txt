@@ -1,6 +1,7 @@
 # validation: campaigns (run on the task executor: a thread pool, OpenMPI
 # across machines), theory-vs-test comparison and its signal metrics.
 find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(Ceres 2.1 REQUIRED)
 
 railval_add_module(validation
   SOURCES
@@ -8,6 +9,8 @@ railval_add_module(validation
     src/campaign_runner.cpp
     src/compare_manifest.cpp
     src/comparison.cpp
+    src/fit_solver.cpp
+    src/latin_hypercube.cpp
     src/mpi_broadcast.cpp
     src/mpi_executor.cpp
     src/positions.cpp
@@ -19,3 +22,5 @@ railval_add_module(validation
     src/vehicle_record.cpp
   DEPS railval::assessment railval::simulation railval::calibration railval::acquisition
     tomlplusplus::tomlplusplus Eigen3::Eigen fmt::fmt Threads::Threads MPI::MPI_CXX)
+# Ceres only inside fit_solver.cpp (its header does not include Ceres).
+target_link_libraries(railval_validation PRIVATE Ceres::ceres)

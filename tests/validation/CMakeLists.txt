@@ -4,6 +4,8 @@ railval_add_test(validation_tests
     campaign_test.cpp
     compare_manifest_test.cpp
     comparison_test.cpp
+    fit_solver_test.cpp
+    latin_hypercube_test.cpp
     positions_test.cpp
     sample_statistics_test.cpp
     signal_metrics_test.cpp
