@@ -148,7 +148,7 @@ TEST(FitSolver, NoiselessDampedOscillationFromThirtyPercentOffRecoversTheTruth) 
 // mean of y - 1.5 t = 1 + 0.5 mean(t) (closed form of the one-parameter fit);
 // with a limited to [2.5, 4] it has a = 2.5 and b = 1 - 0.5 mean(t). Ceres
 // projects onto the box, so the bound is met to the at-bound tolerance (1e-6
-// scale) and b to 1e-6.
+// scale) and b to 1e-6 (linear: see the first test).
 TEST(FitSolver, TruthOutsideTheBoundsEndsAtTheBoundWithTheFlagSet) {
   Recorder rec;
   double mean_t = 0.0;
@@ -166,6 +166,11 @@ TEST(FitSolver, TruthOutsideTheBoundsEndsAtTheBoundWithTheFlagSet) {
     EXPECT_FALSE(s.parameters[0].at_lower);
     EXPECT_FALSE(s.parameters[1].at_upper || s.parameters[1].at_lower);
     EXPECT_NEAR(s.parameters[1].estimate, 1.0 + 0.5 * mean_t, 1e-6) << s.full();
+    // The active set holds a at its bound once the gradient presses on it;
+    // Ceres' projected steps alone stalled here (84 iterations, b still 0.06
+    // off after 100): a linear two-parameter problem with one parameter held
+    // needs a handful of iterations, 20 is a wide margin.
+    EXPECT_LE(s.iterations, 20) << s.full();
     EXPECT_NE(s.full().find("AT UPPER BOUND"), std::string::npos);
   }
   {

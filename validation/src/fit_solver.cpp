@@ -236,6 +236,13 @@ class BatchCost final : public ceres::CostFunction {
     return true;
   }
 
+  // The gradient J~^T r~ at u when its Jacobian is cached (no evaluation).
+  bool cached_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const {
+    if (!jacobian_point_.at(u)) return false;
+    Eigen::MatrixXd jacobian;
+    return linearise(u, jacobian, gradient);
+  }
+
   const std::exception_ptr& error() const { return error_; }
 
  private:
@@ -345,18 +352,41 @@ class BatchCost final : public ceres::CostFunction {
   mutable std::exception_ptr error_;
 };
 
+// Progress for the caller, the abort after a batch failure, and the early end
+// of a run stalled at a bound (see refine_with_active_set): when a free
+// parameter sits at a bound with the cost gradient pointing out of the box at
+// two consecutive iterations, the run ends (USER_SUCCESS) and the active set
+// holds it. Uses only a Jacobian already cached at the current point, so it
+// never causes an evaluation.
 class ProgressCallback final : public ceres::IterationCallback {
  public:
-  // offset: the iterations of earlier active-set runs of the same start.
+  // offset: the iterations of earlier active-set runs of the same start; u:
+  // the parameter block (Solver::Options::update_state_every_iteration).
   ProgressCallback(const BatchCost& cost, const Evaluator& evaluator, const FitProgressFn& fn,
-                   int start, int offset)
-      : cost_(cost), evaluator_(evaluator), fn_(fn), start_(start), offset_(offset) {}
+                   int start, int offset, const double* u, const std::vector<int>& held)
+      : cost_(cost), evaluator_(evaluator), fn_(fn), start_(start), offset_(offset), u_(u),
+        held_(held) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (cost_.error()) return ceres::SOLVER_ABORT;
     if (fn_) {
       fn_(FitProgress{start_, "ceres", offset_ + s.iteration, s.cost, evaluator_.evaluations()});
     }
-    return ceres::SOLVER_CONTINUE;
+    const Eigen::Index n = static_cast<Eigen::Index>(evaluator_.parameter_count());
+    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(u_, n);
+    Eigen::VectorXd gradient;
+    if (!cost_.cached_gradient(u, gradient)) {
+      stalled_ = 0;
+      return ceres::SOLVER_CONTINUE;
+    }
+    bool pressing = false;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (std::find(held_.begin(), held_.end(), static_cast<int>(j)) != held_.end()) continue;
+      const bool at_lower = u[j] - evaluator_.lower_u()[j] <= kAtBoundTolerance;
+      const bool at_upper = evaluator_.upper_u()[j] - u[j] <= kAtBoundTolerance;
+      pressing = pressing || (at_lower && gradient[j] > 0.0) || (at_upper && gradient[j] < 0.0);
+    }
+    stalled_ = pressing ? stalled_ + 1 : 0;
+    return stalled_ >= 2 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 
  private:
@@ -364,6 +394,9 @@ class ProgressCallback final : public ceres::IterationCallback {
   const Evaluator& evaluator_;
   const FitProgressFn& fn_;
   int start_, offset_;
+  const double* u_;
+  const std::vector<int>& held_;
+  int stalled_ = 0;
 };
 
 // --- Nelder–Mead, bounded by projection onto the box -------------------------
@@ -501,8 +534,9 @@ void solve_pass(Refinement& r, const Evaluator& ev, const ceres::Solver::Options
   if (!held.empty()) {
     problem.SetManifold(r.u.data(), new ceres::SubsetManifold(static_cast<int>(n), held));
   }
-  ProgressCallback callback(*r.cost, ev, progress, r.start_index, r.iterations);
+  ProgressCallback callback(*r.cost, ev, progress, r.start_index, r.iterations, r.u.data(), held);
   ceres::Solver::Options run = solver;
+  run.update_state_every_iteration = true;  // the callback reads r.u
   run.callbacks.push_back(&callback);
   ceres::Solve(run, &problem, &r.summary);
   if (r.cost->error()) std::rethrow_exception(r.cost->error());
@@ -520,7 +554,8 @@ void solve_pass(Refinement& r, const Evaluator& ev, const ceres::Solver::Options
 // active set. After a run, every parameter at a bound (within
 // kAtBoundTolerance in u) whose cost gradient points out of the box is held
 // there and the others are solved again; one held whose gradient points back
-// in is released. Stops when the set repeats (the KKT conditions hold to the
+// in is released. A run stalled at a bound is ended early by the callback
+// (ProgressCallback) rather than spending its iterations there. Stops when the set repeats (the KKT conditions hold to the
 // gradient's accuracy), after at most 2n + 1 runs.
 void refine_with_active_set(Refinement& r, Evaluator& ev, const ceres::Solver::Options& solver,
                             const FitProgressFn& progress) {
@@ -822,8 +857,10 @@ FitSummary fit_parameters(const std::vector<FitParameter>& parameters, std::size
       Eigen::VectorXd scale(ni);
       for (std::size_t j = 0; j < n; ++j) scale[static_cast<Eigen::Index>(j)] = parameters[j].scale;
       out.covariance = out.residual_variance * scale.asDiagonal() * cu * scale.asDiagonal();
-      const Eigen::VectorXd sd = out.covariance.diagonal().cwiseSqrt();
-      out.correlation = out.covariance.cwiseQuotient(sd * sd.transpose());
+      // From the unscaled covariance: the same correlation, and defined when
+      // s^2 = 0 (a zero-residual fit).
+      const Eigen::VectorXd sd = cu.diagonal().cwiseSqrt();
+      out.correlation = cu.cwiseQuotient(sd * sd.transpose());
       out.covariance_ok = true;
     } else {
       Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
