@@ -30,7 +30,7 @@ Series series_of(const acquisition::Record& record, const std::string& channel,
   Series s;
   s.channel = name;
   s.source = source;
-  s.x_unit = abscissa == "distance_m" ? "m" : "s";
+  s.x_unit.assign(1, abscissa == "distance_m" ? 'm' : 's');  // (not operator=: GCC 12 -Wrestrict, bug 105651)
   const auto& header = record.header;
   if (const auto c = header.find(channel)) s.y_unit = header.channels[*c].unit;
   if (header.has(abscissa) && header.has(channel)) {
