@@ -138,7 +138,8 @@ TEST(FitSolver, NoiselessDampedOscillationFromThirtyPercentOffRecoversTheTruth) 
                                      parameter("omega_rad_s", 1.3 * truth[2], 1.0, 0.1, 20.0)};
   const FitSummary s = fit_parameters(ps, 101, rec.batch(), tight());
   ASSERT_TRUE(s.usable) << s.full();
-  for (int j = 0; j < 3; ++j) EXPECT_LT(relative(s.parameters[j].estimate, truth[j]), 1e-6) << s.full();
+  for (int j = 0; j < 3; ++j)
+    EXPECT_LT(relative(s.parameters[j].estimate, truth[j]), 1e-6) << s.full();
   EXPECT_LT(s.final_cost, 1e-20);
   EXPECT_GT(s.initial_cost, 1.0);  // the start is far: the convergence is not trivial
 }
@@ -338,15 +339,16 @@ TEST(FitSolver, JacobianPointsComeInOneBatchOfNForwardOr2NCentral) {
     FitOptions o;
     o.difference = diff;
     std::vector<FitProgress> events;
-    const FitSummary s = fit_parameters(ps, 15, rec.batch(), o,
-                                        [&](const FitProgress& p) { events.push_back(p); });
+    const FitSummary s =
+        fit_parameters(ps, 15, rec.batch(), o, [&](const FitProgress& p) { events.push_back(p); });
     ASSERT_TRUE(s.usable) << s.full();
     ASSERT_GE(rec.batches.size(), 2u);
     EXPECT_EQ(rec.batches[0].size(), 1u);
     int jacobian_batches = 0;
     for (std::size_t b = 1; b < rec.batches.size(); ++b) {
       const std::size_t size = rec.batches[b].size();
-      EXPECT_TRUE(size == 1 || size == jac) << "batch " << b << " of " << size << " at " << rec.batches[b][0][0] << " " << rec.batches[b][0][1];
+      EXPECT_TRUE(size == 1 || size == jac) << "batch " << b << " of " << size << " at "
+                                            << rec.batches[b][0][0] << " " << rec.batches[b][0][1];
       jacobian_batches += size == jac ? 1 : 0;
       for (const Point& p : rec.batches[b]) {
         for (std::size_t j = 0; j < 3; ++j) {
@@ -480,12 +482,15 @@ TEST(FitSolver, RefusesBadOptionsParametersAndBatchResults) {
   step.relative_step = 0.0;
   EXPECT_EQ(thrown([&] { fit({step}); }),
             "fit parameter 'k': relative_step: expected a finite value > 0, got 0");
-  EXPECT_EQ(thrown([&] { fit({parameter("k", 0.0), parameter("k", 1.0)}); }),
+  EXPECT_EQ(thrown([&] {
+              fit({parameter("k", 0.0), parameter("k", 1.0)});
+            }),
             "fit parameter 'k': name: expected unique, got it twice");
   FitOptions multi;
   multi.starts = 4;
-  EXPECT_NE(thrown([&] { fit({parameter("k", 0.0)}, multi); })
-                .find("fit parameter 'k': bounds: expected finite bounds for a multi-start"),
+  EXPECT_NE(thrown([&] {
+              fit({parameter("k", 0.0)}, multi);
+            }).find("fit parameter 'k': bounds: expected finite bounds for a multi-start"),
             std::string::npos);
   EXPECT_THROW(fit({parameter("k", 0.0, -1.0)}), std::invalid_argument);
 

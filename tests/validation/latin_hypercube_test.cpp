@@ -81,11 +81,13 @@ TEST(LatinHypercube, RefusesAnEmptyOrInvertedOrInfiniteBox) {
   };
   EXPECT_NE(message([] { latin_hypercube(0, {0.0}, {1.0}, 1); }).find("points: expected >= 1"),
             std::string::npos);
-  EXPECT_NE(message([] { latin_hypercube(3, {0.0, 0.0}, {1.0}, 1); })
-                .find("got 2 lower and 1 upper"),
+  EXPECT_NE(message([] {
+              latin_hypercube(3, {0.0, 0.0}, {1.0}, 1);
+            }).find("got 2 lower and 1 upper"),
             std::string::npos);
-  EXPECT_NE(message([] { latin_hypercube(3, {0.0, 1.0}, {1.0, 1.0}, 1); })
-                .find("dimension 1: expected finite lower < upper, got [1, 1]"),
+  EXPECT_NE(message([] {
+              latin_hypercube(3, {0.0, 1.0}, {1.0, 1.0}, 1);
+            }).find("dimension 1: expected finite lower < upper, got [1, 1]"),
             std::string::npos);
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_NE(message([&] { latin_hypercube(3, {0.0}, {inf}, 1); }).find("dimension 0"),

@@ -100,9 +100,9 @@ class Evaluator {
     ++batches_;
     evaluations_ += points.size();
     if (raw.size() != points.size()) {
-      throw std::runtime_error(fmt::format(
-          "fit: batch of {} points: expected {} residual vectors, got {}", points.size(),
-          points.size(), raw.size()));
+      throw std::runtime_error(
+          fmt::format("fit: batch of {} points: expected {} residual vectors, got {}",
+                      points.size(), points.size(), raw.size()));
     }
     std::vector<Evaluated> out(raw.size());
     for (std::size_t k = 0; k < raw.size(); ++k) {
@@ -110,8 +110,8 @@ class Evaluator {
         throw std::runtime_error(fmt::format("fit: batch point {}: expected {} residuals, got {}",
                                              k, m_, raw[k].size()));
       }
-      out[k].finite = std::all_of(raw[k].begin(), raw[k].end(),
-                                  [](double r) { return std::isfinite(r); });
+      out[k].finite =
+          std::all_of(raw[k].begin(), raw[k].end(), [](double r) { return std::isfinite(r); });
       out[k].cost = out[k].finite ? cost(raw[k]) : kInf;
       out[k].raw = std::move(raw[k]);
     }
@@ -364,7 +364,12 @@ class ProgressCallback final : public ceres::IterationCallback {
   // the parameter block (Solver::Options::update_state_every_iteration).
   ProgressCallback(const BatchCost& cost, const Evaluator& evaluator, const FitProgressFn& fn,
                    int start, int offset, const double* u, const std::vector<int>& held)
-      : cost_(cost), evaluator_(evaluator), fn_(fn), start_(start), offset_(offset), u_(u),
+      : cost_(cost),
+        evaluator_(evaluator),
+        fn_(fn),
+        start_(start),
+        offset_(offset),
+        u_(u),
         held_(held) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (cost_.error()) return ceres::SOLVER_ABORT;
@@ -467,7 +472,8 @@ Vertex nelder_mead(Evaluator& ev, Vertex start, int max_iterations, const FitOpt
     bool shrink = false;
     if (reflected.value.cost < f_best) {
       Vertex expanded = eval1(centroid + 2.0 * (centroid - worst.u));
-      worst = expanded.value.cost < reflected.value.cost ? std::move(expanded) : std::move(reflected);
+      worst =
+          expanded.value.cost < reflected.value.cost ? std::move(expanded) : std::move(reflected);
     } else if (reflected.value.cost < f_second_worst) {
       worst = std::move(reflected);
     } else if (reflected.value.cost < worst.value.cost) {
@@ -528,8 +534,10 @@ void solve_pass(Refinement& r, const Evaluator& ev, const ceres::Solver::Options
   for (std::size_t j = 0; j < n; ++j) {
     const int jj = static_cast<int>(j);
     const Eigen::Index je = static_cast<Eigen::Index>(j);
-    if (std::isfinite(ev.lower_u()[je])) problem.SetParameterLowerBound(r.u.data(), jj, ev.lower_u()[je]);
-    if (std::isfinite(ev.upper_u()[je])) problem.SetParameterUpperBound(r.u.data(), jj, ev.upper_u()[je]);
+    if (std::isfinite(ev.lower_u()[je]))
+      problem.SetParameterLowerBound(r.u.data(), jj, ev.lower_u()[je]);
+    if (std::isfinite(ev.upper_u()[je]))
+      problem.SetParameterUpperBound(r.u.data(), jj, ev.upper_u()[je]);
   }
   if (!held.empty()) {
     problem.SetManifold(r.u.data(), new ceres::SubsetManifold(static_cast<int>(n), held));
@@ -555,8 +563,8 @@ void solve_pass(Refinement& r, const Evaluator& ev, const ceres::Solver::Options
 // kAtBoundTolerance in u) whose cost gradient points out of the box is held
 // there and the others are solved again; one held whose gradient points back
 // in is released. A run stalled at a bound is ended early by the callback
-// (ProgressCallback) rather than spending its iterations there. Stops when the set repeats (the KKT conditions hold to the
-// gradient's accuracy), after at most 2n + 1 runs.
+// (ProgressCallback) rather than spending its iterations there. Stops when the set repeats (the KKT
+// conditions hold to the gradient's accuracy), after at most 2n + 1 runs.
 void refine_with_active_set(Refinement& r, Evaluator& ev, const ceres::Solver::Options& solver,
                             const FitProgressFn& progress) {
   const std::size_t n = ev.parameter_count();
@@ -594,12 +602,11 @@ std::string check_parameters(const std::vector<FitParameter>& parameters,
     if (p.name.empty()) return "fit parameter: name: expected a non-empty name, got \"\"";
     if (!names.insert(p.name).second) return who + ": name: expected unique, got it twice";
     if (std::isnan(p.lower) || std::isnan(p.upper) || !(p.lower < p.upper)) {
-      return fmt::format("{}: bounds: expected lower < upper, got [{}, {}]", who, p.lower,
-                         p.upper);
+      return fmt::format("{}: bounds: expected lower < upper, got [{}, {}]", who, p.lower, p.upper);
     }
     if (!std::isfinite(p.start) || p.start < p.lower || p.start > p.upper) {
-      return fmt::format("{}: start: expected a finite value within [{}, {}], got {}", who,
-                         p.lower, p.upper, p.start);
+      return fmt::format("{}: start: expected a finite value within [{}, {}], got {}", who, p.lower,
+                         p.upper, p.start);
     }
     if (!std::isfinite(p.scale) || p.scale <= 0.0) {
       return fmt::format("{}: scale: expected a finite value > 0, got {}", who, p.scale);
@@ -637,7 +644,8 @@ std::string format_combination(const std::vector<FitParameter>& parameters,
 }  // namespace
 
 std::string FitOptions::validate() const {
-  if (max_iterations < 1) return fmt::format("max_iterations: expected >= 1, got {}", max_iterations);
+  if (max_iterations < 1)
+    return fmt::format("max_iterations: expected >= 1, got {}", max_iterations);
   const auto tolerance = [](const char* name, double v) -> std::string {
     if (!std::isfinite(v) || v < 0.0) {
       return fmt::format("{}: expected a finite value >= 0, got {}", name, v);
@@ -763,8 +771,8 @@ FitSummary fit_parameters(const std::vector<FitParameter>& parameters, std::size
     StartResult& s = out.starts[k];
     Vertex from{start_u[k], start_values[k]};
     if (options.derivative_free_iterations > 0) {
-      from = nelder_mead(ev, std::move(from), options.derivative_free_iterations, options,
-                         progress, r->start_index, s.derivative_free_iterations);
+      from = nelder_mead(ev, std::move(from), options.derivative_free_iterations, options, progress,
+                         r->start_index, s.derivative_free_iterations);
     }
     r->cost = std::make_unique<BatchCost>(ev, options.difference);
     r->cost->prime(from.u, from.value);
@@ -775,12 +783,12 @@ FitSummary fit_parameters(const std::vector<FitParameter>& parameters, std::size
     s.estimate = ev.to_x(Eigen::Map<const Eigen::VectorXd>(r->u.data(), ni));
     s.final_cost = r->summary.final_cost;
     s.iterations = r->iterations;
-    s.termination = fmt::format("{}: {}",
-                                ceres::TerminationTypeToString(r->summary.termination_type),
-                                r->summary.message);
+    s.termination = fmt::format(
+        "{}: {}", ceres::TerminationTypeToString(r->summary.termination_type), r->summary.message);
     if (r->passes > 1) {
       std::string names;
-      for (int j : r->held) names += (names.empty() ? "" : ", ") + parameters[static_cast<std::size_t>(j)].name;
+      for (int j : r->held)
+        names += (names.empty() ? "" : ", ") + parameters[static_cast<std::size_t>(j)].name;
       s.termination += fmt::format(" (run {} of the active set; held at a bound: {})", r->passes,
                                    names.empty() ? "none" : names);
     }
@@ -906,8 +914,8 @@ FitSummary fit_parameters(const std::vector<FitParameter>& parameters, std::size
     e.name = p.name;
     e.start = p.start;
     e.estimate = chosen.estimate[j];
-    e.standard_error = std::sqrt(out.covariance(static_cast<Eigen::Index>(j),
-                                                static_cast<Eigen::Index>(j)));
+    e.standard_error =
+        std::sqrt(out.covariance(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)));
     e.lower = p.lower;
     e.upper = p.upper;
     e.at_lower = e.estimate - p.lower <= kAtBoundTolerance * p.scale;
@@ -973,8 +981,8 @@ std::string FitSummary::full() const {
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const StartResult& r = starts[k];
     s += fmt::format("  {:>3}{} cost {:.6g} -> {:.6g}, {} iterations{}: {}\n", k,
-                     static_cast<int>(k) == chosen_start ? "*" : " ", r.initial_cost,
-                     r.final_cost, r.iterations,
+                     static_cast<int>(k) == chosen_start ? "*" : " ", r.initial_cost, r.final_cost,
+                     r.iterations,
                      r.derivative_free_iterations > 0
                          ? fmt::format(" (+{} Nelder-Mead)", r.derivative_free_iterations)
                          : std::string(),

@@ -13,9 +13,7 @@ namespace {
 
 // Uniform in [0, 1): the top 53 bits of one output (every double in the
 // result is a multiple of 2^-53, so 1 is never reached).
-double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // Index in [0, bound): one output modulo bound (see the header).
 std::size_t uniform_index(std::mt19937_64& rng, std::size_t bound) {
@@ -48,7 +46,8 @@ std::vector<std::vector<double>> latin_hypercube(std::size_t n, const std::vecto
   std::vector<std::size_t> stratum(n);
   for (std::size_t j = 0; j < d; ++j) {
     std::iota(stratum.begin(), stratum.end(), std::size_t{0});
-    for (std::size_t i = n - 1; i > 0; --i) std::swap(stratum[i], stratum[uniform_index(rng, i + 1)]);
+    for (std::size_t i = n - 1; i > 0; --i)
+      std::swap(stratum[i], stratum[uniform_index(rng, i + 1)]);
     const double width = (upper[j] - lower[j]) / static_cast<double>(n);
     for (std::size_t k = 0; k < n; ++k) {
       const double s = static_cast<double>(stratum[k]);

@@ -26,7 +26,6 @@
 // SoftLOneLoss and CauchyLoss for rho.
 
 #include <Eigen/Core>
-
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -76,7 +75,8 @@ struct FitOptions {
   // 1: the given start only; N > 1: the given start + N - 1 Latin-hypercube
   // points in the bounds (every bound must then be finite).
   int starts = 1;
-  int refine = 1;         // the gradient solver runs from this many of the best starts (by cost), 1..starts
+  // The gradient solver runs from this many of the best starts (by cost), 1..starts.
+  int refine = 1;
   std::uint64_t seed = 1;  // of the Latin hypercube
   // > 0: a bounded Nelder–Mead stage of at most this many iterations before
   // Ceres, from each refined start (for objectives with small jumps).
@@ -93,10 +93,10 @@ struct FitOptions {
 };
 
 struct FitProgress {
-  int start = 0;          // index into FitSummary::starts (0: the given start)
-  std::string stage;      // "starts" (the start batch), "nelder-mead", "ceres"
-  int iteration = 0;      // of the stage
-  double cost = 0.0;      // the stage's best cost so far
+  int start = 0;                // index into FitSummary::starts (0: the given start)
+  std::string stage;            // "starts" (the start batch), "nelder-mead", "ceres"
+  int iteration = 0;            // of the stage
+  double cost = 0.0;            // the stage's best cost so far
   std::size_t evaluations = 0;  // points evaluated so far, all stages
 };
 using FitProgressFn = std::function<void(const FitProgress&)>;
@@ -113,7 +113,7 @@ struct ParameterEstimate {
   bool at_lower = false, at_upper = false;
 };
 
-struct NonIdentifiable {  // one near-null direction of the column-normalised Jacobian
+struct NonIdentifiable {              // one near-null direction of the column-normalised Jacobian
   double singular_value_ratio = 0.0;  // sigma_k / sigma_max
   // Unit vector over the parameters in the column-normalised units (each
   // parameter scaled so that its Jacobian column has unit length), its largest
@@ -125,8 +125,8 @@ struct NonIdentifiable {  // one near-null direction of the column-normalised Ja
 struct StartResult {
   std::vector<double> start, estimate;  // parameter units (estimate = start when not refined)
   double initial_cost = 0.0, final_cost = 0.0;  // Ceres cost; +inf when the start failed
-  int iterations = 0;                 // Ceres iterations (0 when not refined)
-  int derivative_free_iterations = 0;  // Nelder–Mead iterations before Ceres
+  int iterations = 0;                           // Ceres iterations (0 when not refined)
+  int derivative_free_iterations = 0;           // Nelder–Mead iterations before Ceres
   bool refined = false;
   std::string termination;  // Ceres' termination, "not refined" or why the start failed
 };
@@ -153,7 +153,7 @@ struct FitSummary {
   // with a Jacobian, and of residuals only.
   int jacobian_evaluations = 0, residual_evaluations = 0;
   double wall_s = 0.0;
-  int chosen_start = 0;         // index into starts
+  int chosen_start = 0;  // index into starts
   // "CONVERGENCE: Function tolerance reached. |cost_change|/cost: ..." (Ceres'
   // TerminationTypeToString + Summary::message of the chosen start).
   std::string termination;
