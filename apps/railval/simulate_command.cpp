@@ -46,7 +46,7 @@ void run_simulate(const SimulateOptions& cli) {
   fmt::print(stderr, "building the vehicles and contact tables of {} ...\n",
              c.is_train() ? c.formation : c.vehicle);
   const simulation::PreparedCase prepared =
-      simulation::prepare_case(c, {cli.library, cli.couplers, cli.threads}, cache);
+      simulation::prepare_case(c, {cli.library, cli.couplers, cli.threads, {}}, cache);
   if (c.is_train())
     fmt::print(stderr, "{} vehicles, {:.1f} t, {} contact tables shared by all\n",
                prepared.model().vehicles.size(), prepared.model().total_mass() * 1e-3,

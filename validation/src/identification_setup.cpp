@@ -166,10 +166,14 @@ IdentificationSetup read_identification_setup(const fs::path& file) {
       top.fail("library", nullptr, fmt::format("expected a vehicle library folder, got {}",
                                                s.library_dir->string()));
   }
+  if (!top.has("parameter")) top.fail("parameter", nullptr, "expected at least one [[parameter]]");
   for (const TomlTableReader& t : top.table_array("parameter")) s.parameters.push_back(read_parameter(t));
   if (s.parameters.empty()) top.fail("parameter", nullptr, "expected at least one [[parameter]]");
   std::set<std::string> test_names;
-  for (const TomlTableReader& t : top.table_array("run")) {
+  const auto tables = [&](const TomlTableReader& t, std::string_view key) {
+    return t.has(key) ? t.table_array(key) : std::vector<TomlTableReader>{};
+  };
+  for (const TomlTableReader& t : tables(top, "run")) {
     t.only({"name", "case", "campaign", "campaign_run", "test"});
     IdentificationRun run;
     run.line = t.line_of("name");
@@ -187,7 +191,7 @@ IdentificationSetup read_identification_setup(const fs::path& file) {
         t.fail("campaign", nullptr, fmt::format("no such campaign: {}", run.campaign_file.string()));
       run.campaign_run = t.string("campaign_run");
     }
-    for (const TomlTableReader& u : t.table_array("test")) {
+    for (const TomlTableReader& u : tables(t, "test")) {
       u.only({"name", "record", "calibration", "zero_from_s", "position"});
       IdentificationTest test;
       test.line = u.line_of("record");
@@ -209,14 +213,14 @@ IdentificationSetup read_identification_setup(const fs::path& file) {
     }
     s.runs.push_back(std::move(run));
   }
-  for (const TomlTableReader& t : top.table_array("residual")) {
+  for (const TomlTableReader& t : tables(top, "residual")) {
     ResidualSpec r = read_residual(t);
     for (const std::string& name : r.tests)
       if (!test_names.contains(name))
         t.fail("tests", nullptr, fmt::format("expected names of [[run.test]] tables, got '{}'", name));
     s.residuals.push_back(std::move(r));
   }
-  for (const TomlTableReader& t : top.table_array("scalar")) {
+  for (const TomlTableReader& t : tables(top, "scalar")) {
     t.only({"quantity", "vehicle", "measured", "sigma"});
     ScalarTarget target;
     target.line = t.line_of("quantity");

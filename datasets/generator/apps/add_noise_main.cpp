@@ -1,10 +1,14 @@
 // railval_add_noise: a copy of a force record with seeded Gaussian
 // measurement noise on its wheel forces and accelerations, for synthetic
-// identification "tests" (datasets/identification/README.md).
+// identification "tests" (datasets/identification/README.md). The copy
+// keeps what a field test measures (time, distance, speed, the wheel forces
+// and the accelerations), rounded to a data logger's resolution (0.01 kN,
+// 1e-4 m/s^2: far below the noise), so a shipped test stays small.
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -30,6 +34,22 @@ int main(int argc, char** argv) {
     railval::acquisition::Record record = railval::acquisition::read_record(in);
     railval::datasets::add_measurement_noise(
         record, {{"_kN", force_kN}, {".acc_y", acceleration}, {".acc_z", acceleration}}, seed);
+    railval::acquisition::Record measured;
+    measured.header = record.header;
+    measured.header.channels.clear();
+    for (std::size_t c = 0; c < record.header.channels.size(); ++c) {
+      const std::string& name = record.header.channels[c].name;
+      const bool force = name.ends_with("_kN"), acc = name.ends_with(".acc_y") || name.ends_with(".acc_z");
+      if (c > 0 && !force && !acc && name != "distance_m" && name != "speed_kmh") continue;
+      std::vector<double> values = record.columns[c];
+      // Steps per unit (x * n rounded, / n: the double nearest the decimal).
+      const double per_unit = force ? 100.0 : acc ? 1e4 : 0.0;
+      if (per_unit > 0)
+        for (double& x : values) x = std::round(x * per_unit) / per_unit;
+      measured.header.channels.push_back(record.header.channels[c]);
+      measured.columns.push_back(std::move(values));
+    }
+    record = std::move(measured);
     record.header.attributes["noise"] =
         fmt::format("Gaussian, {} kN on forces, {} m/s^2 on accelerations, seed {}", force_kN,
                     acceleration, seed);

@@ -28,7 +28,7 @@ vehicle::ContactTableCache& cache() {
 
 PreparedCase prepare(const fs::path& file) {
   return prepare_case(read_simulation_case(file, RAILVAL_VEHICLES_DIR),
-                      {RAILVAL_VEHICLES_DIR, RAILVAL_COUPLERS_DIR, 2}, cache());
+                      {RAILVAL_VEHICLES_DIR, RAILVAL_COUPLERS_DIR, 2, {}}, cache());
 }
 
 std::string refusal(const std::string& name, const std::string& text) {
