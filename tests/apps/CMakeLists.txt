@@ -40,3 +40,23 @@ gtest_discover_tests(campaign_cli_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "${c
   PROPERTIES ENVIRONMENT "${campaign_env}" LABELS long TIMEOUT 900)
 gtest_discover_tests(campaign_cli_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "${campaign_mpi}"
   PROPERTIES ENVIRONMENT "${campaign_env}" LABELS mpi TIMEOUT 300)
+
+# `railval identify` end to end (identify_cli_test.cpp): its own executable
+# for the labels: the fits `long` (tens of seconds each in release, many
+# minutes under the sanitizers), the one under mpirun `mpi`, the rest (bad
+# setups, the no-simulation identifiability check) none.
+add_executable(identify_cli_tests identify_cli_test.cpp)
+target_link_libraries(identify_cli_tests PRIVATE railval::datasets railval::acquisition fmt::fmt
+  nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus GTest::gtest GTest::gtest_main
+  railval_build_flags)
+target_include_directories(identify_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+add_dependencies(identify_cli_tests railval)
+target_compile_definitions(identify_cli_tests PRIVATE
+  RAILVAL_EXE="$<TARGET_FILE:railval>" RAILVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+  RAILVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(identify_cli_tests DISCOVERY_MODE PRE_TEST
+  TEST_FILTER "-${campaign_long}:${campaign_mpi}" PROPERTIES ENVIRONMENT "${campaign_env}")
+gtest_discover_tests(identify_cli_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "${campaign_long}"
+  PROPERTIES ENVIRONMENT "${campaign_env}" LABELS long TIMEOUT 900)
+gtest_discover_tests(identify_cli_tests DISCOVERY_MODE PRE_TEST TEST_FILTER "${campaign_mpi}"
+  PROPERTIES ENVIRONMENT "${campaign_env}" LABELS mpi TIMEOUT 300)

@@ -276,6 +276,7 @@ std::vector<std::vector<double>> Identification::evaluate(
     const std::size_t p = task / per_point, j = task % per_point;
     const bool scalar = j == runs_.size();
     std::vector<double> r(scalar ? setup_.scalars.size() : runs_[j].count);
+    if (r.empty()) return std::string();  // a run that only names the vehicles
     auto cache = take_cache();
     try {
       scalar ? scalar_residuals(points[p], r, *cache) : residuals_of(j, points[p], r, *cache);

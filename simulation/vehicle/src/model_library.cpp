@@ -209,12 +209,24 @@ void overlay(toml::table& base, const toml::table& top) {
   }
 }
 
+// The file keys of a [contact] table.
+constexpr const char* kContactFileKeys[] = {"wheel_profile", "rail_profile", "single_point_table"};
+
 // A library file's tables; a variant (`based_on = "other.toml"`, a path
 // relative to the variant's folder) is that file's tables with its own laid
-// over them. Each value keeps the file it came from (toml++'s source), so
-// the paths in a base's tables resolve against the base's folder.
-toml::table read_library_tables(const fs::path& file, int depth = 0) {
+// over them. A base's file keys are rewritten relative to the top file's
+// folder (`top`; the variant may lie in another folder), so every key
+// resolves against the top file's folder as written there.
+toml::table read_library_tables(const fs::path& file, int depth = 0, fs::path top_folder = {}) {
   toml::table root = acquisition::parse_toml_file(file, "vehicle file");
+  if (depth == 0) top_folder = fs::absolute(file.parent_path());
+  if (depth > 0)
+    if (toml::table* contact = root["contact"].as_table())
+      for (const char* key : kContactFileKeys)
+        if (const auto given = (*contact)[key].value<std::string>(); given && !given->empty()) {
+          const fs::path at = fs::absolute(file.parent_path() / *given).lexically_normal();
+          contact->insert_or_assign(key, at.lexically_relative(top_folder.lexically_normal()).generic_string());
+        }
   if (!root.contains("based_on")) return root;
   const TableReader top(root, file.string(), "");
   const std::string base = top.string("based_on");
@@ -225,7 +237,7 @@ toml::table read_library_tables(const fs::path& file, int depth = 0) {
                          base, (file.parent_path() / base).string()));
   }
   if (depth >= 4) top.fail("based_on", nullptr, "expected at most 4 levels of based_on");
-  toml::table merged = read_library_tables(file.parent_path() / base, depth + 1);
+  toml::table merged = read_library_tables(file.parent_path() / base, depth + 1, top_folder);
   root.erase("based_on");
   merged.erase("based_on");
   overlay(merged, root);
@@ -375,15 +387,6 @@ void derive_parameters(VehicleParameters& v) {
       v.model);
 }
 
-// A file a key names, relative to the file that key was written in (a
-// variant's base for a key it inherits).
-fs::path relative_to_key(const TableReader& c, std::string_view k, const fs::path& file,
-                         const std::string& given) {
-  const toml::node* node = c.raw().get(k);
-  const auto& origin = node != nullptr ? node->source().path : nullptr;
-  return (origin ? fs::path(*origin) : file).parent_path() / given;
-}
-
 WheelRailSetup read_contact(const TableReader& c, const std::filesystem::path& file) {
   c.only({"wheel_profile", "rail_profile", "rail_inclination_1_in", "gauge_mm", "gauge_depth_mm",
           "flange_back_mm", "datum_from_back_mm", "wheel_youngs_modulus_Pa", "wheel_poisson_ratio",
@@ -395,7 +398,7 @@ WheelRailSetup read_contact(const TableReader& c, const std::filesystem::path& f
        {std::pair{"wheel_profile", &s.wheel_profile}, std::pair{"rail_profile", &s.rail_profile}}) {
     const std::string given = c.string(k);
     if (given.empty()) c.fail(k, nullptr, "expected a profile file name, got ''");
-    *target = relative_to_key(c, k, file, given);
+    *target = file.parent_path() / given;
     if (!fs::is_regular_file(*target)) {
       c.fail(k, nullptr,
              fmt::format("expected a profile file (path relative to the vehicle file), got '{}' "
@@ -427,7 +430,7 @@ WheelRailSetup read_contact(const TableReader& c, const std::filesystem::path& f
   read_number(c, "shear_modulus_Pa", r, s);
   if (c.has("single_point_table")) {
     const std::string given = c.string("single_point_table");
-    s.single_point_table = relative_to_key(c, "single_point_table", file, given);
+    s.single_point_table = file.parent_path() / given;
     if (given.empty() || !fs::is_regular_file(s.single_point_table)) {
       c.fail("single_point_table", nullptr,
              fmt::format("expected a single-point contact table file (path relative to the "
