@@ -36,3 +36,9 @@ add_dependencies(campaign_scaling railval)
 target_compile_definitions(campaign_scaling PRIVATE
   RAILVAL_EXE="$<TARGET_FILE:railval>" RAILVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}"
   RAILVAL_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/datasets/campaigns")
+# Identification: evaluations per second of a Jacobian batch and the wall
+# time of the shipped three-parameter fit on 1 and 2 threads, ratios of the
+# same run (docs/performance.md).
+add_executable(identification_scaling identification_scaling.cpp)
+target_link_libraries(identification_scaling PRIVATE railval::validation fmt::fmt railval_build_flags)
+target_compile_definitions(identification_scaling PRIVATE RAILVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

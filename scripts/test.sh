@@ -5,6 +5,9 @@
 # The ASan test preset leaves out the tests labelled `long` (tests/CMakeLists.txt):
 # the freight critical-speed searches and the long train runs (minutes under
 # ASan each); the same code paths run under ASan in the shorter tests.
+# Both leave out the tests labelled `extended` (further points of a
+# validation checked at others; `ctest --test-dir build/release -L extended`
+# runs them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

@@ -1,19 +1,33 @@
 include(GoogleTest)
 
-# railval_add_test(<name> SOURCES ... DEPS ... [LONG <gtest filter>]): one
-# GoogleTest executable, its tests discovered at ctest time (no test binary
-# runs during the build). Tests matching LONG (a GoogleTest filter such as
-# "*CriticalSpeed*:TrainRun.*") get the ctest label `long`: minutes of
-# simulated time that the sanitizer run leaves out by that label.
+# railval_add_test(<name> SOURCES ... DEPS ... [LONG <gtest filter>]
+# [EXTENDED <gtest filter>]): one GoogleTest executable, its tests discovered
+# at ctest time (no test binary runs during the build). Tests matching LONG
+# (a GoogleTest filter such as "*CriticalSpeed*:TrainRun.*") get the ctest
+# label `long`: minutes of simulated time that the sanitizer run leaves out
+# by that label. Tests matching EXTENDED get the labels `long` and
+# `extended`: further points of a validation already checked at others
+# (minutes each), which the CI's release run leaves out too (the test
+# presets); `ctest --test-dir build/release -L extended` runs them.
 function(railval_add_test name)
-  cmake_parse_arguments(ARG "" "LONG" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LONG;EXTENDED" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main railval_build_flags)
   set(environment "RAILVAL_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  set(excluded "${ARG_LONG}")
+  if(ARG_EXTENDED)
+    set(excluded "${excluded}:${ARG_EXTENDED}")
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_EXTENDED}"
+      PROPERTIES ENVIRONMENT "${environment}" LABELS "long;extended")
+  endif()
   if(ARG_LONG)
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "-${ARG_LONG}"
+    set(long_filter "${ARG_LONG}")
+    if(ARG_EXTENDED)
+      set(long_filter "${ARG_LONG}-${ARG_EXTENDED}")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "-${excluded}"
       PROPERTIES ENVIRONMENT "${environment}")
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_LONG}"
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${long_filter}"
       PROPERTIES ENVIRONMENT "${environment}" LABELS long)
   else()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${environment}")

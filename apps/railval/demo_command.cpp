@@ -9,7 +9,10 @@
 //      calibration is fitted from its load steps;
 //   4. strain records of each field run, two repeats with their own noise;
 //   5. railval compare: converted from strain, assessed, set beside the theory;
-//   6. the HTML report.
+//   6. the HTML report;
+//   7. railval identify: the three changed parameters fitted to one field
+//      run's records of both instrumented wagons, estimate +- standard error
+//      printed beside the truth.
 // Every stage's files are left for the commands to rerun on
 // (`railval compare out/demo/field/compare.toml -o ...`).
 
@@ -35,6 +38,9 @@
 #include "railval/validation/campaign_runner.hpp"
 #include "railval/validation/compare_manifest.hpp"
 #include "railval/validation/comparison.hpp"
+#include "railval/validation/identification.hpp"
+#include "railval/validation/identification_result.hpp"
+#include "railval/validation/identification_setup.hpp"
 #include "railval/validation/vehicle_record.hpp"
 
 namespace railval::app {
@@ -79,6 +85,49 @@ toml::array truth_overrides() {
   return out;
 }
 
+// The identification of stage 7: the three parameters tied across the
+// loaded and the empty wagon (the truth changed both), from run `run`'s
+// first field repeat on both instrumented wagons. The blocks are statistical
+// or quasi-static because the wagons' fine time histories are chaotic
+// (docs/validation.md, "Identification"): carbody acceleration band powers
+// (bounce and sway: nest stiffness, wedge damping) and the quasi-static
+// wheel forces of the curve (the centre plate's yaw friction). Few
+// iterations keep the demo short; the termination says whether it converged.
+std::string identification_setup(const fs::path& campaign, const std::string& run,
+                                 const fs::path& field_dir) {
+  std::string out = fmt::format(
+      "# Written by railval demo: the field test's truth parameters fitted to its records.\n"
+      "# railval identify {} -o result.toml --report identification.html\n"
+      "title = \"railval demo: the field test's wagon parameters identified\"\n\n",
+      (field_dir.parent_path() / "identification" / "setup.toml").string());
+  const char* bounds[] = {"lower = 0.2\nupper = 0.5", "lower = 1.0e6\nupper = 2.5e6",
+                          "lower = 0.08\nupper = 0.30"};
+  for (std::size_t k = 0; k < std::size(kTruth); ++k)
+    out += fmt::format(
+        "[[parameter]]\npath = \"{}\"\nvehicles = [\"C70-loaded\", \"C70-empty\"]\n{}\n"
+        "relative_step = 0.05   # wide: the responses scatter at small parameter steps\n\n",
+        kTruth[k].path, bounds[k]);
+  out += fmt::format("[[run]]\nname = \"{}\"\ncampaign = \"{}\"\ncampaign_run = \"{}\"\n\n", run,
+                     fs::absolute(campaign).string(), run);
+  for (const int position : kInstrumented)
+    out += fmt::format(
+        "[[run.test]]\nname = \"V{}\"\nrecord = \"{}\"\ncalibration = \"{}\"\nposition = {}\n\n",
+        position, fs::absolute(field_dir / fmt::format("{}_V{}_run1.csv", run, position)).string(),
+        fs::absolute(field_dir / fmt::format("calibration_V{}.toml", position)).string(), position);
+  for (const char* channel : {"CB1.B1.acc_z", "CB1.B2.acc_z"})
+    out += fmt::format("[[residual]]\nkind = \"spectrum\"\nchannel = \"{}\"\n"
+                       "bands_Hz = [[1.0, 2.0], [2.0, 4.0], [4.0, 8.0]]\nsigma_dB = 1.0\n\n",
+                       channel);
+  out += "[[residual]]\nkind = \"spectrum\"\nchannel = \"CB1.acc_y\"\n"
+         "bands_Hz = [[0.5, 1.0], [1.0, 2.0], [2.0, 4.0]]\nsigma_dB = 1.0\n\n"
+         "[[residual]]\nkind = \"time_history\"\n"
+         "channels = [\"W1.L.Q_kN\", \"W1.R.Q_kN\", \"W2.L.Q_kN\", \"W2.R.Q_kN\", "
+         "\"W3.L.Q_kN\", \"W3.R.Q_kN\", \"W4.L.Q_kN\", \"W4.R.Q_kN\"]\n"
+         "step = 10.0\nlowpass_Hz = 0.5\nsigma = 2.0\n\n"
+         "[solver]\nmax_iterations = 8\n";
+  return out;
+}
+
 std::string truth_text() {
   std::string out =
       "# The demo's field-test truth: the parameters the \"field\" runs were\n"
@@ -109,11 +158,11 @@ void run_demo(const DemoOptions& o) {
   const fs::path report = o.out_dir / "report.html";
   check_outputs({{"--out", o.out_dir / "comparison.csv"}, {"--out", report}}, {o.campaign});
 
-  fmt::print("1/6 theory: {} -> {}\n", o.campaign.string(), theory_dir.string());
+  fmt::print("1/7 theory: {} -> {}\n", o.campaign.string(), theory_dir.string());
   const va::Campaign theory = va::read_campaign(o.campaign, o.library);
   const va::CampaignSummary theory_summary = run_stage(theory, theory_dir, o);
 
-  fmt::print("\n2/6 field test: the same runs with the wagons' true parameters -> {}\n",
+  fmt::print("\n2/7 field test: the same runs with the wagons' true parameters -> {}\n",
              (field_dir / "runs").string());
   for (const TruthChange& t : kTruth)
     fmt::print("    {:<36} library {:<8g} truth {:g}\n", t.path, t.library, t.truth);
@@ -122,7 +171,7 @@ void run_demo(const DemoOptions& o) {
   acquisition::write_file_atomically(field_dir / "truth.toml", truth_text());
   run_stage(field, field_dir, o);
 
-  fmt::print("\n3/6 instrumentation: strain-gauge wheelsets on wagons {} and {}, static "
+  fmt::print("\n3/7 instrumentation: strain-gauge wheelsets on wagons {} and {}, static "
              "calibration with cross-talk\n",
              kInstrumented[0], kInstrumented[1]);
   std::vector<datasets::SyntheticTruth> truths;
@@ -144,7 +193,7 @@ void run_demo(const DemoOptions& o) {
     fmt::print("    V{}: {} -> {}\n", position, steps.string(), cal_path.string());
   }
 
-  fmt::print("\n4/6 strain records: {} repeats of each field run, bridge noise 0.5 ue\n", kRepeats);
+  fmt::print("\n4/7 strain records: {} repeats of each field run, bridge noise 0.5 ue\n", kRepeats);
   std::string manifest = fmt::format(
       "# Written by railval demo: the field test's strain records beside the campaign runs\n"
       "# they repeat. railval compare {} -o comparison.csv\n"
@@ -176,7 +225,7 @@ void run_demo(const DemoOptions& o) {
   acquisition::write_file_atomically(field_dir / "compare.toml", manifest);
   fmt::print("    {} strain records and {}\n", records, (field_dir / "compare.toml").string());
 
-  fmt::print("\n5/6 compare: convert from strain, assess, set beside the theory\n");
+  fmt::print("\n5/7 compare: convert from strain, assess, set beside the theory\n");
   const va::CompareManifest m = va::read_compare_manifest(field_dir / "compare.toml");
   const va::ComparisonResult result =
       va::compare_runs(va::load_compared_runs(m, theory), va::comparison_settings(m, theory));
@@ -188,7 +237,7 @@ void run_demo(const DemoOptions& o) {
                  row.test.count, row.theory, 100 * row.deviation, row.verdict);
   fmt::print("    {}\n", result.brief());
 
-  fmt::print("\n6/6 report -> {}\n", report.string());
+  fmt::print("\n6/7 report -> {}\n", report.string());
   reports::HtmlReport page = reports::comparison_report(
       "railval demo: theory against a synthetic field test", result,
       {{"campaign", o.campaign.string()},
@@ -197,11 +246,47 @@ void run_demo(const DemoOptions& o) {
        {"test records", std::to_string(records)}});
   page.add_positions(reports::position_points(theory_summary.positions));
   page.write(report);
+
+  const std::string run = theory.runs.front().id;
+  const fs::path id_dir = o.out_dir / "identification";
+  fmt::print("\n7/7 identify: the three parameters from {}'s field records of wagons {} and {}\n",
+             run, kInstrumented[0], kInstrumented[1]);
+  const fs::path setup_file = id_dir / "setup.toml";
+  acquisition::write_file_atomically(setup_file, identification_setup(o.campaign, run, field_dir));
+  va::IdentificationOptions id_options;
+  id_options.library_dir = o.library;
+  id_options.couplers_dir = o.couplers;
+  id_options.threads = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const va::Identification identification(va::read_identification_setup(setup_file), id_options);
+  const va::MpiSession no_mpi;
+  const va::IdentificationOutcome outcome =
+      identification.fit(no_mpi, [](const va::FitProgress& p) {
+        fmt::print("    {} iteration {}: cost {:.5g}, {} simulations\n", p.stage, p.iteration, p.cost,
+                   p.evaluations);
+      });
+  acquisition::write_file_atomically(id_dir / "result.toml",
+                                     va::identification_result_toml(identification, outcome));
+  fmt::print("    {}\n    {:<36} {:>12} {:>24} {:>12}\n", outcome.fit.termination, "parameter",
+             "library", "estimate +- std. error", "truth");
+  for (std::size_t k = 0; k < std::size(kTruth); ++k) {
+    const va::ParameterEstimate& e = outcome.fit.parameters[k];
+    fmt::print("    {:<36} {:>12.4g} {:>12.4g} +- {:<9.2g} {:>12.4g}\n", kTruth[k].path,
+               kTruth[k].library, e.estimate, e.standard_error, kTruth[k].truth);
+  }
+  for (const va::NonIdentifiable& n : outcome.fit.non_identifiable)
+    fmt::print("    not identifiable from these data: {}\n", n.text);
+  if (outcome.fit.termination.rfind("CONVERGENCE", 0) != 0)
+    fmt::print("    not converged: the estimates are the last iterate, their errors those of the\n"
+               "    last Jacobian; rerun `railval identify {}` with a larger [solver] max_iterations\n",
+               setup_file.string());
   fmt::print(
       "\nThe field test was made with the wagons' truth (field/truth.toml), the theory with the\n"
-      "library's estimates: the deviations above are the model error a test engineer would see.\n"
-      "written: {} {} {}\n",
-      (o.out_dir / "comparison.csv").string(), report.string(), (field_dir / "compare.toml").string());
+      "library's estimates: the deviations above are the model error a test engineer would see;\n"
+      "stage 7 fits the changed parameters back (the estimates' errors against the truth show\n"
+      "how far these records pin them down, docs/identification.md).\n"
+      "written: {} {} {} {}\n",
+      (o.out_dir / "comparison.csv").string(), report.string(), (field_dir / "compare.toml").string(),
+      (id_dir / "result.toml").string());
 }
 
 }  // namespace
@@ -212,7 +297,8 @@ void add_demo_command(CLI::App& app) {
       "demo",
       "The whole chain on the bundled data: a small campaign simulated, a synthetic field test "
       "of the same runs (other vehicle parameters, strain gauges with cross-talk), converted, "
-      "assessed, compared with the theory, and an HTML report");
+      "assessed, compared with the theory, an HTML report, and the changed parameters "
+      "identified back from the field records");
   cmd->add_option("--out", options->out_dir, "Output folder")->capture_default_str();
   cmd->add_option("--campaign", options->campaign, "the campaign (its wagons at positions 1-4)")
       ->capture_default_str();

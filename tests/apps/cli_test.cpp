@@ -127,15 +127,17 @@ TEST_F(CliTest, CalibrateNeverOverwritesItsInput) {
 }
 
 // The demo's whole chain on the bundled data (theory campaign, field test,
-// strain records, comparison, report); `railval compare` on the test
-// records it leaves gives the comparison the demo made in memory, byte for
-// byte. Labelled long (a minute here, many under the sanitizers).
+// strain records, comparison, report, identification); `railval compare` on
+// the test records it leaves gives the comparison the demo made in memory,
+// byte for byte; the identification's result holds the three changed
+// parameters and the demo prints each beside its truth. Labelled long
+// (minutes here, many more under the sanitizers).
 TEST_F(CliTest, DemoIsTheWholeChainLong) {
   const auto r = run(fmt::format("demo --out '{}'", dir_.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* name : {"theory/positions.csv", "theory/runs.csv", "field/truth.toml",
                            "field/compare.toml", "field/calibration_V1.toml", "comparison.csv",
-                           "report.html"}) {
+                           "report.html", "identification/setup.toml", "identification/result.toml"}) {
     EXPECT_TRUE(fs::exists(dir_ / name)) << name;
   }
   const auto slurp = [](const fs::path& p) {
@@ -147,7 +149,12 @@ TEST_F(CliTest, DemoIsTheWholeChainLong) {
                        "test_mean,test_std,test_count,theory,deviation,tolerance,verdict\n",
                        0),
             0u);
-  EXPECT_NE(r.output.find("6/6 report"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("6/7 report"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("estimate +- std. error"), std::string::npos) << r.output;
+  const std::string result = slurp(dir_ / "identification" / "result.toml");
+  for (const char* path : {"wedges.friction_coefficient", "spring_nest.stiffness_N_per_m[3]",
+                           "centre_plate.friction_coefficient"})
+    EXPECT_NE(result.find(fmt::format("path = \"{}\"", path)), std::string::npos) << path;
   const auto again = run(fmt::format("compare '{}' -o '{}'", (dir_ / "field/compare.toml").string(),
                                      (dir_ / "again.csv").string()));
   ASSERT_EQ(again.exit_code, 0) << again.output;

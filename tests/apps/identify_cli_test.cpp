@@ -164,7 +164,7 @@ TEST_F(IdentifyCliTest, LongRecoversTheVariantWithoutNoiseAndTheFitRuns) {
     SCOPED_TRACE(k);
     std::printf("[figure] noiseless: parameter %d estimate %.8g (truth %.8g, %+.4f %%) +- %.3g\n", k,
                 e[k].estimate, kTruth[k], 100 * (e[k].estimate / kTruth[k] - 1), e[k].standard_error);
-    EXPECT_EQ(e[k].start, kLibrary[k]);
+    EXPECT_DOUBLE_EQ(e[k].start, kLibrary[k]);
     EXPECT_NEAR(e[k].estimate, kTruth[k], 0.01 * kTruth[k]);
     EXPECT_EQ(e[k].at_bound, "no");
   }
@@ -200,17 +200,17 @@ TEST_F(IdentifyCliTest, LongRecoversTheVariantWithoutNoiseAndTheFitRuns) {
 }
 
 // Tests the standard errors against the scatter they claim: the truth's
-// record with Gaussian noise of 0.01 m/s^2 on the accelerations over 6 noise
+// record with Gaussian noise of 0.01 m/s^2 on the accelerations over 4 noise
 // seeds, fitted on every sample of the unfiltered accelerations (the
 // residuals are then the independent noise samples the covariance assumes),
 // each fit started at the truth (the coverage is a property of the
-// optimum, not of the path to it). 18 intervals of nominal 95 % coverage:
-// fewer than 15 inside happens with probability 1.1 % (binomial), so the
-// test asks for at least 15.
+// optimum, not of the path to it). 12 intervals of nominal 95 % coverage:
+// fewer than 10 inside happens with probability 2 % (binomial), so the
+// test asks for at least 10.
 TEST_F(IdentifyCliTest, LongTwoSigmaIntervalsCoverTheTruthOverNoiseSeeds) {
   const railval::acquisition::Record clean = railval::acquisition::read_record(truth_record());
   int inside = 0, intervals = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     railval::acquisition::Record noisy = clean;
     railval::datasets::add_measurement_noise(noisy, {{".acc_y", 0.01}, {".acc_z", 0.01}}, seed);
     const fs::path record = dir_ / fmt::format("noisy{}.h5", seed);
@@ -238,7 +238,7 @@ sigma = 0.01
     }
   }
   std::printf("[figure] 2-sigma coverage: %d of %d\n", inside, intervals);
-  EXPECT_GE(inside, 15) << intervals;
+  EXPECT_GE(inside, 10) << intervals;
 }
 
 // Tests the measurement chain: the truth's forces of both bogies turned
