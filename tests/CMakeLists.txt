@@ -5,10 +5,10 @@ include(GoogleTest)
 # at ctest time (no test binary runs during the build). Tests matching LONG
 # (a GoogleTest filter such as "*CriticalSpeed*:TrainRun.*") get the ctest
 # label `long`: minutes of simulated time that the sanitizer run leaves out
-# by that label. Tests matching EXTENDED get the labels `long` and
-# `extended`: further points of a validation already checked at others
-# (minutes each), which the CI's release run leaves out too (the test
-# presets); `ctest --test-dir build/release -L extended` runs them.
+# by that label. Tests matching EXTENDED get the label `extended` (one
+# label: gtest_discover_tests splits a list): further points of a validation
+# already checked at others (minutes each), which both test presets leave
+# out; `ctest --test-dir build/release -L extended` runs them.
 function(railval_add_test name)
   cmake_parse_arguments(ARG "" "LONG;EXTENDED" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -18,7 +18,7 @@ function(railval_add_test name)
   if(ARG_EXTENDED)
     set(excluded "${excluded}:${ARG_EXTENDED}")
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_EXTENDED}"
-      PROPERTIES ENVIRONMENT "${environment}" LABELS "long;extended")
+      PROPERTIES ENVIRONMENT "${environment}" LABELS extended)
   endif()
   if(ARG_LONG)
     set(long_filter "${ARG_LONG}")
