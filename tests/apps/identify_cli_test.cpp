@@ -349,6 +349,31 @@ TEST_F(IdentifyCliTest, BadSetupsExitTwoNamingFileLineAndKey) {
   }
 }
 
+// The K2 friction study as shipped (datasets/identification/k2_friction.toml:
+// wedges, centre plate and side bearers tied across the loaded and the empty
+// C70, from one synthetic run of each on seed 001's line; truth 0.36, 0.18,
+// 0.28, library 0.30, 0.15, 0.25). What it found (docs/validation.md): the
+// carbody band powers pin the wedges down, within 5 % of the truth; the
+// curving forces' chaotic scatter hides the centre plate and the side
+// bearers, whose estimates stay off by 8-35 %. The test checks the finding
+// that holds: the wedges within 5 %, the cost reduced; the other two are
+// printed for the table.
+TEST_F(IdentifyCliTest, LongK2FrictionStudyPinsDownTheWedges) {
+  const fs::path result = dir_ / "k2.toml";
+  const RunResult r = identify(kIdentification / "k2_friction.toml", result, "-j 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<Estimate> e = estimates(result);
+  ASSERT_EQ(e.size(), 3u);
+  const double truth[3] = {0.36, 0.18, 0.28};
+  const char* names[3] = {"wedges", "centre plate", "side bearers"};
+  for (int k = 0; k < 3; ++k)
+    std::printf("[figure] K2 %s: estimate %.4f +- %.2g (truth %.2f, %+.1f %%)\n", names[k],
+                e[k].estimate, e[k].standard_error, truth[k], 100 * (e[k].estimate / truth[k] - 1));
+  EXPECT_NEAR(e[0].estimate, truth[0], 0.05 * truth[0]);
+  const toml::table t = toml::parse_file(result.string());
+  EXPECT_LT(t["fit"]["final_cost"].value_or(1e9), t["fit"]["initial_cost"].value_or(0.0));
+}
+
 // mpirun as CI runs it (tests/validation/mpi_executor_test.cpp).
 std::string mpirun(int ranks) {
   return fmt::format(
