@@ -5,6 +5,8 @@ railval_add_test(validation_tests
     compare_manifest_test.cpp
     comparison_test.cpp
     fit_solver_test.cpp
+    fitted_vehicles_test.cpp
+    identification_setup_test.cpp
     latin_hypercube_test.cpp
     positions_test.cpp
     residual_blocks_test.cpp
