@@ -242,6 +242,18 @@ TEST(FittedVehicles, RefusesAnArrayKeyWithoutItsIndex) {
   EXPECT_TRUE(has(m, kCrh.string())) << m;
 }
 
+TEST(FittedVehicles, RefusesAnArrayIndexOutOfRangeAsTheRegistryDoes) {
+  // The key is numeric: the refusal is of the index (the registry's
+  // message), not "expected a numeric key".
+  const std::string m = refusal(spec("secondary.stiffness_N_per_m[4]", {}, 1e5, 1e7), {kCrh});
+  EXPECT_TRUE(has(m, "channel 'parameter.path'")) << m;
+  EXPECT_TRUE(has(m, "expected an index 1 to 3")) << m;
+  EXPECT_FALSE(has(m, "expected a numeric key")) << m;
+  const std::string scalar = refusal(spec("carbody.mass_kg[1]", {}, 1e4, 1e5));
+  EXPECT_TRUE(has(scalar, "channel 'parameter.path'")) << scalar;
+  EXPECT_FALSE(has(scalar, "expected a numeric key")) << scalar;
+}
+
 TEST(FittedVehicles, RefusesBoundsOutsideTheKeysRange) {
   // A friction coefficient is >= 0; a mass is > 0 (0 itself is outside).
   std::string m = refusal(spec("contact.friction_coefficient", {}, -0.1, 0.5));

@@ -103,7 +103,10 @@ FittedVehicles::FittedVehicles(std::vector<FittedParameterSpec> specs,
           refuse("path", fmt::format("{} ({}) is an array of {}: expected one element, {}[1] to "
                                      "{}[{}]",
                                      key, p.file.string(), n, key, key, n));
-        if (const std::string kind = non_numeric_kind(p.file, key); !kind.empty())
+        // A key the registry has (an array indexed past its end, a scalar
+        // given an index) is numeric: the registry's message below says why.
+        const bool numeric = array_size(infos, key) > 0 || find_info(infos, key) != nullptr;
+        if (const std::string kind = numeric ? "" : non_numeric_kind(p.file, key); !kind.empty())
           refuse("path", fmt::format("expected a numeric key, got {} = {} in {}", key, kind,
                                      p.file.string()));
         try {
