@@ -254,6 +254,14 @@ TEST(FittedVehicles, RefusesAnArrayIndexOutOfRangeAsTheRegistryDoes) {
   EXPECT_FALSE(has(scalar, "expected a numeric key")) << scalar;
 }
 
+TEST(FittedVehicles, RefusesAParameterWhenTheRunsNameNoVehicle) {
+  // A setup of [[scalar]] targets alone has no run, so no vehicle file:
+  // there is no type to set the parameter in.
+  const std::string m = refusal(spec("carbody.mass_kg", {}, 1e4, 1e5), {});
+  EXPECT_TRUE(has(m, "ident_setup.toml: row 7, channel 'parameter.vehicles'")) << m;
+  EXPECT_TRUE(has(m, "no vehicle")) << m;
+}
+
 TEST(FittedVehicles, RefusesBoundsOutsideTheKeysRange) {
   // A friction coefficient is >= 0; a mass is > 0 (0 itself is outside).
   std::string m = refusal(spec("contact.friction_coefficient", {}, -0.1, 0.5));

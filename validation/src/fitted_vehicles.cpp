@@ -77,6 +77,10 @@ FittedVehicles::FittedVehicles(std::vector<FittedParameterSpec> specs,
     const auto refuse = [&](std::string_view key, const std::string& what) {
       throw_input_error({setup, s.line, fmt::format("parameter.{}", key)}, what);
     };
+    if (types.empty())  // a setup of [[scalar]] targets without [[run]] tables
+      refuse("vehicles", fmt::format("expected [[run]] tables whose cases name the vehicle types "
+                                     "to set {} in, got no vehicle",
+                                     s.path));
     if (s.vehicles.empty()) {
       for (const std::string& t : types)
         if (find_info(sv::list_parameters(by_file_.at(file_of_.at(t)).template_name), s.path))
