@@ -355,5 +355,26 @@ TEST(FittedVehicles, FittedVehicleFileReadsBackTheEstimates) {
   EXPECT_NO_THROW(sv::load_vehicle_type(loaded_out, cache));
 }
 
+TEST(FittedVehicles, FittedVehicleFileWritesTwoElementsOfOneArrayOnce) {
+  // Two elements of one array key: the file holds the key once (TOML refuses
+  // a key twice) with both estimates and the base's third element.
+  const FittedVehicles fitted({spec("spring_nest.stiffness_N_per_m[1]", {"C70-loaded"}, 0.1e6, 2e6),
+                               spec("spring_nest.stiffness_N_per_m[3]", {"C70-loaded"}, 0.5e6, 3e6)},
+                              {kLoaded}, kSetup);
+  FitSummary summary;
+  for (const double x : {0.7123e6, 1.9876e6}) {
+    ParameterEstimate e;
+    e.estimate = x;
+    summary.parameters.push_back(e);
+  }
+  const fs::path out = scratch("array") / "c70_loaded_fitted.toml";
+  std::ofstream(out) << fitted_vehicle_toml(fitted, "C70-loaded", summary, out);
+  const sv::VehicleParameters p = sv::read_vehicle_parameters(out);
+  EXPECT_EQ(sv::get_parameter(p, "spring_nest.stiffness_N_per_m[1]"), 0.7123e6);
+  EXPECT_EQ(sv::get_parameter(p, "spring_nest.stiffness_N_per_m[2]"),
+            sv::get_parameter(sv::read_vehicle_parameters(kLoaded), "spring_nest.stiffness_N_per_m[2]"));
+  EXPECT_EQ(sv::get_parameter(p, "spring_nest.stiffness_N_per_m[3]"), 1.9876e6);
+}
+
 }  // namespace
 }  // namespace railval::validation
