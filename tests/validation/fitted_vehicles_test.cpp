@@ -119,10 +119,10 @@ TEST(FittedVehicles, LoaderEqualsTheFileForAMassAndATiedPair) {
   // The carbody mass of the empty wagon (its own key over c70_loaded's) and
   // the tied wedge friction: total mass and rest loads as the file-read
   // vehicle with both overrides.
-  const FittedVehicles fitted({spec("carbody.mass_kg", {"C70-empty"}, 10e3, 30e3),
-                               spec("wedges.friction_coefficient", {"C70-loaded", "C70-empty"}, 0.1,
-                                    0.6)},
-                              {kLoaded, kEmpty}, kSetup);
+  const FittedVehicles fitted(
+      {spec("carbody.mass_kg", {"C70-empty"}, 10e3, 30e3),
+       spec("wedges.friction_coefficient", {"C70-loaded", "C70-empty"}, 0.1, 0.6)},
+      {kLoaded, kEmpty}, kSetup);
   sv::ContactTableCache& cache = shared_cache();
   const std::vector<double> values{17250.5, 0.37};
   for (const fs::path& file : {kEmpty, kLoaded}) {
@@ -148,13 +148,12 @@ TEST(FittedVehicles, LoaderRefusesForeignFilesAndOverridesOfFittedKeys) {
   EXPECT_THROW(fitted.loader({86e3})(kCrh, cache, {}), std::invalid_argument);
   sv::VehicleOverrides o;
   o.parameters = {{"carbody.mass_kg", 9e4}};
-  EXPECT_THROW(fitted.loader({86e3})(kLoaded, cache, o),
-               std::invalid_argument);
+  EXPECT_THROW(fitted.loader({86e3})(kLoaded, cache, o), std::invalid_argument);
 }
 
 TEST(FittedVehicles, LoaderReadsNoFile) {
-  const FittedVehicles fitted({spec("spring_nest.stiffness_N_per_m[3]", {"C70-loaded"}, 0.5e6, 3e6)},
-                              {kLoaded}, kSetup);
+  const FittedVehicles fitted(
+      {spec("spring_nest.stiffness_N_per_m[3]", {"C70-loaded"}, 0.5e6, 3e6)}, {kLoaded}, kSetup);
   sv::ContactTableCache& base = shared_cache();
   (void)fitted.loader({1.5e6})(kLoaded, base, {});  // profiles read and kept, table built
   sv::ContactTableCache kept = base;
@@ -182,10 +181,12 @@ TEST(FittedVehicles, TiedParameterIsSetInEveryNamedType) {
   EXPECT_EQ(fitted.fit_parameters()[0].start, 0.30);  // the library value, as the file spells it
   EXPECT_EQ(fitted.fitted_types(), (std::vector<std::string>{"C70-loaded", "C70-empty"}));
   const std::vector<double> x{0.4375};
-  EXPECT_EQ(sv::get_parameter(fitted.parameters_with("C70-loaded", x), "wedges.friction_coefficient"),
-            0.4375);
-  EXPECT_EQ(sv::get_parameter(fitted.parameters_with("C70-empty", x), "wedges.friction_coefficient"),
-            0.4375);
+  EXPECT_EQ(
+      sv::get_parameter(fitted.parameters_with("C70-loaded", x), "wedges.friction_coefficient"),
+      0.4375);
+  EXPECT_EQ(
+      sv::get_parameter(fitted.parameters_with("C70-empty", x), "wedges.friction_coefficient"),
+      0.4375);
   // The type no parameter names keeps its file's values.
   EXPECT_EQ(sv::get_parameter(fitted.parameters_with("CRH380B", x), "carbody.mass_kg"), 36453.0);
   EXPECT_THROW(fitted.parameters_with("HXD3", x), std::invalid_argument);
@@ -193,11 +194,13 @@ TEST(FittedVehicles, TiedParameterIsSetInEveryNamedType) {
 
 TEST(FittedVehicles, UntiedPathOfSeveralTypesIsRefusedNamingThem) {
   try {
-    FittedVehicles({spec("wedges.friction_coefficient", {}, 0.1, 0.6, 12)}, {kLoaded, kEmpty}, kSetup);
+    FittedVehicles({spec("wedges.friction_coefficient", {}, 0.1, 0.6, 12)}, {kLoaded, kEmpty},
+                   kSetup);
     FAIL() << "accepted";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("ident_setup.toml: row 12, channel 'parameter.vehicles'"), std::string::npos) << m;
+    EXPECT_NE(m.find("ident_setup.toml: row 12, channel 'parameter.vehicles'"), std::string::npos)
+        << m;
     EXPECT_NE(m.find("(C70-loaded, C70-empty)"), std::string::npos) << m;
   }
   // A path only one type has needs no `vehicles`: the CRH380B's yaw damper.
@@ -266,7 +269,8 @@ TEST(FittedVehicles, RefusesBoundsOutsideTheKeysRange) {
   // A friction coefficient is >= 0; a mass is > 0 (0 itself is outside).
   std::string m = refusal(spec("contact.friction_coefficient", {}, -0.1, 0.5));
   EXPECT_TRUE(has(m, "channel 'parameter.lower'")) << m;
-  EXPECT_TRUE(has(m, "expected a bound inside the valid range of contact.friction_coefficient")) << m;
+  EXPECT_TRUE(has(m, "expected a bound inside the valid range of contact.friction_coefficient"))
+      << m;
   EXPECT_TRUE(has(m, "got -0.1")) << m;
   EXPECT_TRUE(has(m, kLoaded.string())) << m;
   m = refusal(spec("carbody.mass_kg", {}, 0, 1e5));
@@ -340,9 +344,10 @@ TEST(FittedVehicles, FittedVehicleFileReadsBackTheEstimates) {
     EXPECT_EQ(sv::get_parameter(loaded, p), sv::get_parameter(base_loaded, p)) << p;
     EXPECT_EQ(sv::get_parameter(empty, p), sv::get_parameter(base_empty, p)) << p;
   }
-  for (const char* p : {"carbody.mass_kg", "carbody.cg_height_m", "centre_plate.friction_coefficient",
-                        "wedges.angle_deg", "contact.gauge_mm", "contact.friction_coefficient",
-                        "spring_nest.second_stage_stiffness_N_per_m[3]", "couplers.height_m"})
+  for (const char* p :
+       {"carbody.mass_kg", "carbody.cg_height_m", "centre_plate.friction_coefficient",
+        "wedges.angle_deg", "contact.gauge_mm", "contact.friction_coefficient",
+        "spring_nest.second_stage_stiffness_N_per_m[3]", "couplers.height_m"})
     EXPECT_EQ(sv::get_parameter(loaded, p), sv::get_parameter(base_loaded, p)) << p;
   for (const char* p : {"carbody.cg_height_m", "spring_nest.stiffness_N_per_m[3]",
                         "resistance.running_N_per_kN[1]", "air_brake.cylinder_pressure_ratio"})
@@ -350,17 +355,19 @@ TEST(FittedVehicles, FittedVehicleFileReadsBackTheEstimates) {
   // Both files build, their profiles found through the library base.
   sv::ContactTableCache& cache = shared_cache();
   const sv::VehicleType built = sv::load_vehicle_type(empty_out, cache);
-  EXPECT_EQ(built.total_mass(),
-            sv::build_vehicle_type(fitted.parameters_with("C70-empty", estimates), cache).total_mass());
+  EXPECT_EQ(
+      built.total_mass(),
+      sv::build_vehicle_type(fitted.parameters_with("C70-empty", estimates), cache).total_mass());
   EXPECT_NO_THROW(sv::load_vehicle_type(loaded_out, cache));
 }
 
 TEST(FittedVehicles, FittedVehicleFileWritesTwoElementsOfOneArrayOnce) {
   // Two elements of one array key: the file holds the key once (TOML refuses
   // a key twice) with both estimates and the base's third element.
-  const FittedVehicles fitted({spec("spring_nest.stiffness_N_per_m[1]", {"C70-loaded"}, 0.1e6, 2e6),
-                               spec("spring_nest.stiffness_N_per_m[3]", {"C70-loaded"}, 0.5e6, 3e6)},
-                              {kLoaded}, kSetup);
+  const FittedVehicles fitted(
+      {spec("spring_nest.stiffness_N_per_m[1]", {"C70-loaded"}, 0.1e6, 2e6),
+       spec("spring_nest.stiffness_N_per_m[3]", {"C70-loaded"}, 0.5e6, 3e6)},
+      {kLoaded}, kSetup);
   FitSummary summary;
   for (const double x : {0.7123e6, 1.9876e6}) {
     ParameterEstimate e;
@@ -371,8 +378,9 @@ TEST(FittedVehicles, FittedVehicleFileWritesTwoElementsOfOneArrayOnce) {
   std::ofstream(out) << fitted_vehicle_toml(fitted, "C70-loaded", summary, out);
   const sv::VehicleParameters p = sv::read_vehicle_parameters(out);
   EXPECT_EQ(sv::get_parameter(p, "spring_nest.stiffness_N_per_m[1]"), 0.7123e6);
-  EXPECT_EQ(sv::get_parameter(p, "spring_nest.stiffness_N_per_m[2]"),
-            sv::get_parameter(sv::read_vehicle_parameters(kLoaded), "spring_nest.stiffness_N_per_m[2]"));
+  EXPECT_EQ(
+      sv::get_parameter(p, "spring_nest.stiffness_N_per_m[2]"),
+      sv::get_parameter(sv::read_vehicle_parameters(kLoaded), "spring_nest.stiffness_N_per_m[2]"));
   EXPECT_EQ(sv::get_parameter(p, "spring_nest.stiffness_N_per_m[3]"), 1.9876e6);
 }
 

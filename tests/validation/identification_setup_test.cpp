@@ -4,6 +4,7 @@
 
 #include "railval/validation/identification_setup.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,8 +12,6 @@
 #include <fstream>
 #include <string>
 #include <variant>
-
-#include <fmt/format.h>
 
 #include "railval/acquisition/input_error.hpp"
 
@@ -247,7 +246,8 @@ TEST(IdentificationSetup, FullSetupParsesIntoItsStructs) {
 }
 
 TEST(IdentificationSetup, MinimalSetupKeepsTheDefaults) {
-  const IdentificationSetup s = read_identification_setup(write_setup("minimal", kParameter + kRun + kResidual));
+  const IdentificationSetup s =
+      read_identification_setup(write_setup("minimal", kParameter + kRun + kResidual));
   const FitOptions defaults;
   EXPECT_EQ(s.solver.max_iterations, defaults.max_iterations);
   EXPECT_EQ(s.solver.difference, defaults.difference);
@@ -289,53 +289,66 @@ TEST(IdentificationSetup, RefusesUnknownKeysInEveryTable) {
                  "unknown key in the top level");
   expect_refused("unknown_parameter", kParameter + "stat = 0.3\n" + kRun + kResidual, 5,
                  "parameter[1].stat", "unknown key in [parameter[1]]");
-  expect_refused("unknown_run", kParameter + kRun + "speed = 80\n" + kResidual, 11, "run[1].test[1].speed",
-                 "unknown key");
-  expect_refused("unknown_run_table", kParameter + "[[run]]\nname = \"r1\"\ncas = \"case.toml\"\n" + kRun.substr(1) + kResidual,
-                 7, "run[1].cas", "unknown key");
+  expect_refused("unknown_run", kParameter + kRun + "speed = 80\n" + kResidual, 11,
+                 "run[1].test[1].speed", "unknown key");
+  expect_refused(
+      "unknown_run_table",
+      kParameter + "[[run]]\nname = \"r1\"\ncas = \"case.toml\"\n" + kRun.substr(1) + kResidual, 7,
+      "run[1].cas", "unknown key");
   expect_refused("unknown_residual", kParameter + kRun + kResidual + "sigmaa = 1\n", 15,
                  "residual[1].sigmaa", "unknown key");
   expect_refused("unknown_solver", kParameter + kRun + kResidual + "[solver]\niterations = 3\n", 16,
                  "solver.iterations", "unknown key");
-  expect_refused("unknown_scalar",
-                 kParameter + "[[run]]\nname = \"r\"\ncase = \"case.toml\"\n[[scalar]]\n"
-                              "quantity = \"static_axle_load_kN\"\nmeasured = 230.0\nsigma = 1.0\nunit = \"kN\"\n",
-                 12, "scalar[1].unit", "unknown key");
+  expect_refused(
+      "unknown_scalar",
+      kParameter +
+          "[[run]]\nname = \"r\"\ncase = \"case.toml\"\n[[scalar]]\n"
+          "quantity = \"static_axle_load_kN\"\nmeasured = 230.0\nsigma = 1.0\nunit = \"kN\"\n",
+      12, "scalar[1].unit", "unknown key");
 }
 
 TEST(IdentificationSetup, RefusesAMissingRequiredKey) {
-  expect_refused("no_upper", "[[parameter]]\npath = \"carbody.mass_kg\"\nlower = 1.0\n" + kRun + kResidual,
-                 1, "parameter[1].upper", "missing key");
-  expect_refused("no_record", kParameter + "[[run]]\nname = \"r1\"\ncase = \"case.toml\"\n[[run.test]]\nname = \"t\"\n" + kResidual,
+  expect_refused("no_upper",
+                 "[[parameter]]\npath = \"carbody.mass_kg\"\nlower = 1.0\n" + kRun + kResidual, 1,
+                 "parameter[1].upper", "missing key");
+  expect_refused("no_record",
+                 kParameter +
+                     "[[run]]\nname = \"r1\"\ncase = \"case.toml\"\n[[run.test]]\nname = \"t\"\n" +
+                     kResidual,
                  8, "run[1].test[1].record", "missing key");
-  expect_refused("no_parameter", kRun + kResidual, 1, "parameter", "expected at least one [[parameter]]");
+  expect_refused("no_parameter", kRun + kResidual, 1, "parameter",
+                 "expected at least one [[parameter]]");
 }
 
 TEST(IdentificationSetup, RefusesAnUnknownResidualKind) {
-  expect_refused("kind", kParameter + kRun + "[[residual]]\nkind = \"psd\"\n", 12, "residual[1].kind",
-                 "expected time_history, spectrum or index, got 'psd'");
+  expect_refused("kind", kParameter + kRun + "[[residual]]\nkind = \"psd\"\n", 12,
+                 "residual[1].kind", "expected time_history, spectrum or index, got 'psd'");
 }
 
 TEST(IdentificationSetup, RefusesBothOrNeitherOfCaseAndCampaign) {
-  const std::string both = "[[run]]\nname = \"r1\"\ncase = \"case.toml\"\ncampaign = \"campaign.toml\"\n"
-                           "campaign_run = \"x\"\n[[run.test]]\nrecord = \"test1.csv\"\n";
+  const std::string both =
+      "[[run]]\nname = \"r1\"\ncase = \"case.toml\"\ncampaign = \"campaign.toml\"\n"
+      "campaign_run = \"x\"\n[[run.test]]\nrecord = \"test1.csv\"\n";
   expect_refused("both", kParameter + both + kResidual, 7, "run[1].case", "expected either case");
   const std::string neither = "[[run]]\nname = \"r1\"\n[[run.test]]\nrecord = \"test1.csv\"\n";
-  expect_refused("neither", kParameter + neither + kResidual, 5, "run[1].case", "expected either case");
+  expect_refused("neither", kParameter + neither + kResidual, 5, "run[1].case",
+                 "expected either case");
 }
 
 TEST(IdentificationSetup, RefusesResidualTestsNoRunHas) {
-  expect_refused("tests", kParameter + kRun + kResidual + "tests = [\"r1/2\"]\n", 15, "residual[1].tests",
-                 "expected names of [[run.test]] tables, got 'r1/2'");
+  expect_refused("tests", kParameter + kRun + kResidual + "tests = [\"r1/2\"]\n", 15,
+                 "residual[1].tests", "expected names of [[run.test]] tables, got 'r1/2'");
   // The reference: the run's first test is "r1/1".
-  EXPECT_EQ(refusal("tests_ok", kParameter + kRun + kResidual + "tests = [\"r1/1\"]\n"), "accepted");
+  EXPECT_EQ(refusal("tests_ok", kParameter + kRun + kResidual + "tests = [\"r1/1\"]\n"),
+            "accepted");
 }
 
 TEST(IdentificationSetup, RefusesDuplicateTestNames) {
   // The second run's automatic name would be "r2/1"; naming the first test
   // so collides with it.
-  const std::string runs = kRun + "name = \"r2/1\"\n[[run]]\nname = \"r2\"\ncase = \"case.toml\"\n"
-                                  "[[run.test]]\nrecord = \"test2.h5\"\n";
+  const std::string runs = kRun +
+                           "name = \"r2/1\"\n[[run]]\nname = \"r2\"\ncase = \"case.toml\"\n"
+                           "[[run.test]]\nrecord = \"test2.h5\"\n";
   expect_refused("duplicate", kParameter + runs + kResidual, 15, "run[2].test[1].name",
                  "expected a test name not used before, got 'r2/1'");
 }
@@ -346,16 +359,19 @@ TEST(IdentificationSetup, RefusesBadSolverValues) {
                  "expected forward or central, got 'sideways'");
   expect_refused("loss", base + "loss = \"square\"\n", 16, "solver.loss",
                  "expected none, huber, soft_l1 or cauchy, got 'square'");
-  expect_refused("starts", base + "starts = 0\n", 16, "solver.starts", "expected a whole number >= 1, got 0");
+  expect_refused("starts", base + "starts = 0\n", 16, "solver.starts",
+                 "expected a whole number >= 1, got 0");
   expect_refused("starts_fraction", base + "starts = 2.5\n", 16, "solver.starts",
                  "expected a whole number >= 1, got 2.5");
 }
 
 TEST(IdentificationSetup, RefusesARecordThatDoesNotExist) {
-  const std::string run = "[[run]]\nname = \"r1\"\ncase = \"case.toml\"\n[[run.test]]\nrecord = \"missing.csv\"\n";
+  const std::string run =
+      "[[run]]\nname = \"r1\"\ncase = \"case.toml\"\n[[run.test]]\nrecord = \"missing.csv\"\n";
   expect_refused("record", kParameter + run + kResidual, 9, "run[1].test[1].record",
                  "no such test record");
-  const std::string no_case = "[[run]]\nname = \"r1\"\ncase = \"nocase.toml\"\n[[run.test]]\nrecord = \"test1.csv\"\n";
+  const std::string no_case =
+      "[[run]]\nname = \"r1\"\ncase = \"nocase.toml\"\n[[run.test]]\nrecord = \"test1.csv\"\n";
   expect_refused("case", kParameter + no_case + kResidual, 7, "run[1].case", "no such case");
 }
 
