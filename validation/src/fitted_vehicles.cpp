@@ -77,6 +77,10 @@ FittedVehicles::FittedVehicles(std::vector<FittedParameterSpec> specs,
     const auto refuse = [&](std::string_view key, const std::string& what) {
       throw_input_error({setup, s.line, fmt::format("parameter.{}", key)}, what);
     };
+    if (types.empty())  // a setup of [[scalar]] targets without [[run]] tables
+      refuse("vehicles", fmt::format("expected [[run]] tables whose cases name the vehicle types "
+                                     "to set {} in, got no vehicle",
+                                     s.path));
     if (s.vehicles.empty()) {
       for (const std::string& t : types)
         if (find_info(sv::list_parameters(by_file_.at(file_of_.at(t)).template_name), s.path))
@@ -103,7 +107,10 @@ FittedVehicles::FittedVehicles(std::vector<FittedParameterSpec> specs,
           refuse("path", fmt::format("{} ({}) is an array of {}: expected one element, {}[1] to "
                                      "{}[{}]",
                                      key, p.file.string(), n, key, key, n));
-        if (const std::string kind = non_numeric_kind(p.file, key); !kind.empty())
+        // A key the registry has (an array indexed past its end, a scalar
+        // given an index) is numeric: the registry's message below says why.
+        const bool numeric = array_size(infos, key) > 0 || find_info(infos, key) != nullptr;
+        if (const std::string kind = numeric ? "" : non_numeric_kind(p.file, key); !kind.empty())
           refuse("path", fmt::format("expected a numeric key, got {} = {} in {}", key, kind,
                                      p.file.string()));
         try {
