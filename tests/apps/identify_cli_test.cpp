@@ -24,6 +24,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -120,8 +121,9 @@ std::vector<Estimate> estimates(const fs::path& result) {
   std::vector<Estimate> out;
   for (const toml::node& n : *t["parameter"].as_array()) {
     const toml::table& p = *n.as_table();
-    out.push_back({p["start"].value_or(NAN), p["estimate"].value_or(NAN),
-                   p["standard_error"].value_or(NAN), p["at_bound"].value_or(std::string())});
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();  // (NAN is a float)
+    out.push_back({p["start"].value_or(nan), p["estimate"].value_or(nan),
+                   p["standard_error"].value_or(nan), p["at_bound"].value_or(std::string())});
   }
   return out;
 }
@@ -300,7 +302,7 @@ case = "{}"
 
 [[scalar]]
 quantity = "static_axle_load_kN"
-measured = 140.0
+measured = 116.0   # the library's 114.33 kN (46633 kg over 4 axles) + 1.5 %: inside the bounds
 sigma = 0.5
 )",
                                                          (kIdentification / "crh380b_r1500_case.toml").string()));
