@@ -102,7 +102,7 @@ Timing steps_only(const rs::PreparedCase& p, unsigned threads, double duration) 
 int main(int argc, char** argv) {
   const double duration = argc > 1 ? std::stod(argv[1]) : 3.0;
   const std::string cases = RAILVAL_CASES_DIR;
-  const rs::CaseOptions options{RAILVAL_VEHICLES_DIR, RAILVAL_COUPLERS_DIR, 0};
+  const rs::CaseOptions options{RAILVAL_VEHICLES_DIR, RAILVAL_COUPLERS_DIR, 0, {}};
   railval::simulation::vehicle::ContactTableCache cache;
   // step > 0: that step for every vehicle instead of the case's (no
   // substeps); braked: in emergency from the start instead of the traction.

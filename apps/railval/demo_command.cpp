@@ -275,7 +275,7 @@ void run_demo(const DemoOptions& o) {
   }
   for (const va::NonIdentifiable& n : outcome.fit.non_identifiable)
     fmt::print("    not identifiable from these data: {}\n", n.text);
-  if (outcome.fit.termination.rfind("CONVERGENCE", 0) != 0)
+  if (!va::converged(outcome.fit))
     fmt::print("    not converged: the estimates are the last iterate, their errors those of the\n"
                "    last Jacobian; rerun `railval identify {}` with a larger [solver] max_iterations\n",
                setup_file.string());

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,6 +104,13 @@ void run_identify(const IdentifyCli& cli) {
   fmt::print("{}\n{}", f.brief(), va::estimates_text(id, f));
   acquisition::write_file_atomically(cli.output, va::identification_result_toml(id, outcome));
   fmt::print("written: {}\n", cli.output);
+  // The last iterate of a fit that did not converge is kept (converged =
+  // false) for a restart from it, but nothing is built on it.
+  if (!va::converged(f))
+    throw std::runtime_error(fmt::format(
+        "the fit did not converge ({}): {} holds the last iterate; raise [solver] max_iterations "
+        "or start from it; no fitted vehicle or report written",
+        f.termination, cli.output));
   for (const auto& [type, file] : fitted) {
     acquisition::write_file_atomically(file, va::fitted_vehicle_toml(id.fitted(), type, f, file));
     fmt::print("fitted vehicle {}: {}\n", type, file.string());

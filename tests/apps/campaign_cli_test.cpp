@@ -44,6 +44,7 @@ extern char** environ;
 namespace {
 
 namespace fs = std::filesystem;
+using railval::test::mpirun;
 using railval::test::run_railval;
 using railval::test::RunResult;
 
@@ -291,15 +292,6 @@ TEST_F(CampaignCliTest, LongKilledCampaignResumesToTheSamePositions) {
 // ---------------------------------------------------------------------------
 // MPI.
 
-// mpirun as CI runs it (tests/validation/mpi_executor_test.cpp): as root it
-// needs both OMPI_ALLOW variables; in a container the shared-memory
-// transport without its single-copy mechanism, and more ranks than cores.
-std::string mpirun(int ranks) {
-  return fmt::format(
-      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '{}' -n {} --oversubscribe "
-      "--mca btl self,vader --mca btl_vader_single_copy_mechanism none",
-      RAILVAL_MPIEXEC, ranks);
-}
 
 // Runs `command` through the shell (`timeout` ends a hung one: exit 124).
 RunResult run_shell(const std::string& command) {

@@ -33,6 +33,18 @@ inline RunResult run_railval(const std::string& args) {
   return result;
 }
 
+#ifdef RAILVAL_MPIEXEC
+// mpirun as CI runs it (tests/validation/mpi_executor_test.cpp): as root it
+// needs both OMPI_ALLOW variables; in a container the shared-memory
+// transport without its single-copy mechanism, and more ranks than cores.
+inline std::string mpirun(int ranks) {
+  return fmt::format(
+      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '{}' -n {} --oversubscribe "
+      "--mca btl self,vader --mca btl_vader_single_copy_mechanism none",
+      RAILVAL_MPIEXEC, ranks);
+}
+#endif
+
 // A fresh folder per test, named after the suite prefix and the test.
 class ScratchDirTest : public ::testing::Test {
  protected:

@@ -19,6 +19,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -40,6 +41,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using railval::test::mpirun;
 using railval::test::run_railval;
 using railval::test::RunResult;
 
@@ -376,13 +378,6 @@ TEST_F(IdentifyCliTest, LongK2FrictionStudyPinsDownTheWedges) {
   EXPECT_LT(t["fit"]["final_cost"].value_or(1e9), t["fit"]["initial_cost"].value_or(0.0));
 }
 
-// mpirun as CI runs it (tests/validation/mpi_executor_test.cpp).
-std::string mpirun(int ranks) {
-  return fmt::format(
-      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '{}' -n {} --oversubscribe "
-      "--mca btl self,vader --mca btl_vader_single_copy_mechanism none",
-      RAILVAL_MPIEXEC, ranks);
-}
 
 // Everything of a result but its wall time.
 std::string without_wall_time(const std::string& text) {
@@ -391,18 +386,25 @@ std::string without_wall_time(const std::string& text) {
 
 // Tests that 2 MPI ranks give the same result as 1 process, bit for bit
 // (each point's simulation is deterministic wherever it runs; the root
-// assembles the residuals by task, not by arrival): a 3-iteration fit.
+// assembles the residuals by task, not by arrival): a fit stopped after 3
+// iterations, which also checks that a fit that did not converge keeps its
+// last iterate in RESULT.toml (converged = false) and exits 1 with no
+// fitted vehicle.
 TEST_F(IdentifyCliTest, MpiTwoRanksGiveTheResultOfOneProcess) {
   const fs::path setup = write("setup.toml", parameters(kLibrary) +
                                                  run_table(kIdentification / "crh380b_r1500_test.csv") +
                                                  kExampleResiduals + "\n[solver]\nmax_iterations = 3\n");
-  RunResult r = identify(setup, dir_ / "one.toml");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const RunResult r = identify(setup, dir_ / "one.toml",
+                               fmt::format("--fitted-vehicle '{}'", (dir_ / "fitted.toml").string()));
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "fitted.toml"));
+  EXPECT_EQ(toml::parse_file((dir_ / "one.toml").string())["fit"]["converged"].value_or(true), false);
   const std::string command =
-      fmt::format("{} '{}' identify '{}' -o '{}' 2>&1", mpirun(2), RAILVAL_EXE, setup.string(),
-                  (dir_ / "two.toml").string());
+      fmt::format("{} '{}' identify '{}' -o '{}' > /dev/null 2>&1", mpirun(2), RAILVAL_EXE,
+                  setup.string(), (dir_ / "two.toml").string());
   const int status = std::system(command.c_str());
-  ASSERT_EQ(status, 0) << command;
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << command;
   EXPECT_EQ(without_wall_time(slurp(dir_ / "two.toml")), without_wall_time(slurp(dir_ / "one.toml")));
 }
 

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "railval/acquisition/input_error.hpp"
 
@@ -373,6 +374,25 @@ TEST(IdentificationSetup, RefusesARecordThatDoesNotExist) {
   const std::string no_case =
       "[[run]]\nname = \"r1\"\ncase = \"nocase.toml\"\n[[run.test]]\nrecord = \"test1.csv\"\n";
   expect_refused("case", kParameter + no_case + kResidual, 7, "run[1].case", "no such case");
+}
+
+// The shipped setups (datasets/identification/README.md) read as written:
+// their parameters, runs, tests and blocks (a format change that breaks
+// them fails here; tests/apps/identify_cli_test.cpp runs them).
+TEST(IdentificationSetup, TheShippedSetupsRead) {
+  const std::filesystem::path dir =
+      std::filesystem::path(RAILVAL_SOURCE_DIR) / "datasets" / "identification";
+  const IdentificationSetup example = read_identification_setup(dir / "crh380b_r1500.toml");
+  EXPECT_EQ(example.parameters.size(), 3u);
+  ASSERT_EQ(example.runs.size(), 1u);
+  EXPECT_EQ(example.runs[0].tests.size(), 1u);
+  EXPECT_EQ(example.residuals.size(), 2u);
+  const IdentificationSetup k2 = read_identification_setup(dir / "k2_friction.toml");
+  EXPECT_EQ(k2.parameters.size(), 3u);
+  for (const FittedParameterSpec& p : k2.parameters)
+    EXPECT_EQ(p.vehicles, (std::vector<std::string>{"C70-loaded", "C70-empty"})) << p.path;
+  EXPECT_EQ(k2.runs.size(), 2u);
+  EXPECT_EQ(k2.solver.derivative_free_iterations, 15);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@ std::string at_bound(const ParameterEstimate& e) {
 
 }  // namespace
 
+bool converged(const FitSummary& f) { return f.usable && f.termination.rfind("CONVERGENCE", 0) == 0; }
+
 std::string identification_result_toml(const Identification& id,
                                        const IdentificationOutcome& o) {
   const FitSummary& f = o.fit;
@@ -29,6 +31,7 @@ std::string identification_result_toml(const Identification& id,
 
   toml::table fit;
   fit.insert("usable", f.usable);
+  fit.insert("converged", converged(f));
   fit.insert("termination", f.termination);
   fit.insert("initial_cost", f.initial_cost);
   fit.insert("final_cost", f.final_cost);

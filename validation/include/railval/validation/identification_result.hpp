@@ -14,6 +14,10 @@
 
 namespace railval::validation {
 
+// A usable fit that stopped on one of Ceres' convergence tests (not on
+// the iteration limit).
+bool converged(const FitSummary& fit);
+
 std::string identification_result_toml(const Identification& identification,
                                        const IdentificationOutcome& outcome);
 
