@@ -9,9 +9,11 @@ railval_add_test(simulation_train_tests
     train/train_run_test.cpp
   DEPS railval::simulation railval_test_allocation_counter
   LONG "*Long*"
-  # The 90 km/h emergency stop against TB/T 1407 (5 min of one core): the
-  # 80 km/h emergency and service stops check the same calculation in CI.
-  EXTENDED "*EmergencyStoppingDistanceFrom90KmhAgainstTbt1407")
+  # The 90 km/h emergency and the 80 km/h service stop against TB/T 1407
+  # (5 and 10 min of one core): the 80 km/h emergency stop checks the same
+  # calculation in CI, TrainOperation*.TimedEventsReleaseThenPower the
+  # service application's pneumatics.
+  EXTENDED "*EmergencyStoppingDistanceFrom90KmhAgainstTbt1407:*ServiceStoppingDistanceFrom80KmhAgainstTbt1407")
 target_include_directories(simulation_train_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(simulation_train_tests PRIVATE
   RAILVAL_VEHICLES_DIR="${PROJECT_SOURCE_DIR}/datasets/vehicles"
