@@ -332,13 +332,9 @@ TEST_F(IdentifyCliTest, BadSetupsExitTwoNamingFileLineAndKey) {
        "parameter.path"},
       {"not a number", "path = \"contact.wheel_profile\"\nlower = 1.0\nupper = 2.0",
        "expected a numeric key"},
-      {"array without its element", "path = \"secondary.stiffness_N_per_m\"\nlower = 1.0\nupper = 2.0",
-       "[1] to"},
       {"bound outside the key's range", "path = \"contact.friction_coefficient\"\nlower = -0.1\nupper = 0.5",
        "parameter.lower"},
-      {"start outside the bounds",
-       "path = \"contact.friction_coefficient\"\nlower = 0.35\nupper = 0.5", "within [0.35, 0.5]"},
-  };
+  };  // every other refusal: tests/validation/fitted_vehicles_test.cpp, identification_setup_test.cpp
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const fs::path setup = write("bad.toml", "[[parameter]]\n" + c.parameter + "\n" +

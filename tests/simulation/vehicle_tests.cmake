@@ -28,7 +28,7 @@ railval_add_test(simulation_vehicle_tests
   # the kinematic oscillation on the free wheelset. The loaded wagon's
   # steady curving (6 min under ASan): the empty wagon runs the same
   # three-piece-bogie code there.
-  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel:*SteadyCurvingAt90KmhOnSeed001sCurve/loaded:CriticalSpeedTest.HuntingCycleFollowedDownInSpeed:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/1:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/2")
+  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel:*SteadyCurvingAt90KmhOnSeed001sCurve/*:*ShortDisturbanceRunDecays/Loaded:Car/ZhaiStepTest.ZhaiAgreesWithRungeKutta/1:CriticalSpeedTest.HuntingCycleFollowedDownInSpeed:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/1:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/2")
 target_include_directories(simulation_vehicle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle)
 target_compile_definitions(simulation_vehicle_tests PRIVATE
   RAILVAL_PROFILES_DIR="${PROJECT_SOURCE_DIR}/datasets/profiles"
