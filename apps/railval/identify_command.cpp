@@ -40,25 +40,43 @@ struct IdentifyCli {
   unsigned jobs = 1;
 };
 
-// --fitted-vehicle values by type: a bare FILE needs a single fitted type.
-std::map<std::string, fs::path> fitted_files(const IdentifyCli& cli,
-                                             const std::vector<std::string>& types) {
-  std::map<std::string, fs::path> out;
+// One --fitted-vehicle value: TYPE=FILE, or a bare FILE (type empty).
+struct FittedOutput {
+  std::string given, type;
+  fs::path file;
+};
+
+std::vector<FittedOutput> fitted_outputs(const IdentifyCli& cli) {
+  std::vector<FittedOutput> out;
   for (const std::string& v : cli.fitted_vehicles) {
     const std::size_t eq = v.find('=');
-    std::string type = eq == std::string::npos ? std::string() : v.substr(0, eq);
-    const fs::path file = eq == std::string::npos ? v : v.substr(eq + 1);
+    out.push_back(eq == std::string::npos ? FittedOutput{v, {}, v}
+                                          : FittedOutput{v, v.substr(0, eq), v.substr(eq + 1)});
+  }
+  return out;
+}
+
+// The files by fitted type: a bare FILE needs a single fitted type; a type
+// not fitted, or given twice, is refused.
+std::map<std::string, fs::path> fitted_files(const std::vector<FittedOutput>& outputs,
+                                             const std::vector<std::string>& types) {
+  std::map<std::string, fs::path> out;
+  for (const FittedOutput& o : outputs) {
+    std::string type = o.type;
     if (type.empty()) {
       if (types.size() != 1)
         throw InputError(fmt::format("--fitted-vehicle {}: several types are fitted ({}): expected "
                                      "TYPE=FILE for each",
-                                     v, fmt::join(types, ", ")));
+                                     o.given, fmt::join(types, ", ")));
       type = types.front();
     }
     if (std::find(types.begin(), types.end(), type) == types.end())
-      throw InputError(fmt::format("--fitted-vehicle {}: expected a fitted type ({}), got '{}'", v,
-                                   fmt::join(types, ", "), type));
-    out[type] = file;
+      throw InputError(fmt::format("--fitted-vehicle {}: expected a fitted type ({}), got '{}'",
+                                   o.given, fmt::join(types, ", "), type));
+    if (!out.emplace(type, o.file).second)
+      throw InputError(fmt::format("--fitted-vehicle {}: expected each fitted type once, got {} "
+                                   "again",
+                                   o.given, type));
   }
   return out;
 }
@@ -66,9 +84,9 @@ std::map<std::string, fs::path> fitted_files(const IdentifyCli& cli,
 void run_identify(const IdentifyCli& cli) {
   va::MpiSession mpi;  // first: a rank started by mpirun joins the others
   const bool root = mpi.is_root();
+  const std::vector<FittedOutput> fitted_given = fitted_outputs(cli);
   std::vector<OutputPath> outputs{{"-o", fs::path(cli.output)}, {"--report", fs::path(cli.report)}};
-  for (const std::string& v : cli.fitted_vehicles)
-    outputs.push_back({"--fitted-vehicle", fs::path(v.substr(v.find('=') + 1))});
+  for (const FittedOutput& f : fitted_given) outputs.push_back({"--fitted-vehicle", f.file});
   if (root) check_outputs(outputs, {fs::path(cli.setup)});
   const va::IdentificationSetup setup = va::read_identification_setup(cli.setup);
   va::IdentificationOptions o;
@@ -78,7 +96,7 @@ void run_identify(const IdentifyCli& cli) {
   if (root) fmt::print(stderr, "reading the runs, the vehicles and the test records ...\n");
   const va::Identification id(setup, o);
   if (root) refuse_outputs_over_read_inputs(outputs);
-  const std::map<std::string, fs::path> fitted = fitted_files(cli, id.fitted().fitted_types());
+  const std::map<std::string, fs::path> fitted = fitted_files(fitted_given, id.fitted().fitted_types());
   if (root)
     fmt::print(stderr, "{} parameters, {} runs, {} residuals in {} groups{}\n",
                id.fitted().fit_parameters().size(), setup.runs.size(), id.residual_count(),

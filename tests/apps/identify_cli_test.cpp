@@ -283,6 +283,37 @@ TEST_F(IdentifyCliTest, LongTheMeasurementChainRecoversTheVariant) {
   }
 }
 
+// Tests the alignment through the command: the truth's record with its
+// distance channel 3 m ahead (an odometer offset), fitted from the truth on
+// the carbody block with max_shift = 6 m. The shift is estimated once from
+// the start's theory and held, so the fit stays at the truth (within 1 %);
+// unaligned, the 3 m offset at 44 m/s (68 ms, a quarter period at 3.7 Hz)
+// would be read as a phase error of the suspension.
+TEST_F(IdentifyCliTest, LongAnAlignedTestWithAnOdometerOffsetFitsTheTruth) {
+  railval::acquisition::Record shifted = railval::acquisition::read_record(truth_record());
+  for (double& x : shifted.column("distance_m")) x += 3.0;
+  const fs::path record = dir_ / "shifted.h5";
+  railval::acquisition::write_record(record, shifted);
+  const fs::path setup = write("setup.toml", parameters(kTruth) + run_table(record) + R"(
+[[residual]]
+kind = "time_history"
+channels = ["CB1.acc_y", "CB1.B1.acc_y", "CB1.B2.acc_y", "CB1.acc_z", "CB1.B1.acc_z", "CB1.B2.acc_z"]
+window = [60.0, 880.0]
+step = 1.0
+lowpass_Hz = 10.0
+sigma = 0.01
+max_shift = 6.0
+)");
+  const RunResult r = identify(setup, dir_ / "result.toml", "-j 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<Estimate> e = estimates(dir_ / "result.toml");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(e[k].estimate, kTruth[k], 0.01 * kTruth[k]) << k;
+  const toml::table t = toml::parse_file((dir_ / "result.toml").string());
+  // Aligned, the truth reproduces the shifted test: the cost at the start is
+  // interpolation error only (the shift is sub-sample, the grid 1 m).
+  EXPECT_LT(t["fit"]["initial_cost"].value_or(1e9), 0.01 * t["fit"]["residuals"].value_or(0.0));
+}
+
 // Tests that parameters the data cannot separate are named: a static axle
 // load fixes the vehicle's mass, not how it is split between the carbody
 // and the bogie frames (m_total = m_cb + 2 m_frame + 4 m_ws, so the axle
@@ -374,6 +405,26 @@ TEST_F(IdentifyCliTest, LongK2FrictionStudyPinsDownTheWedges) {
   EXPECT_LT(t["fit"]["final_cost"].value_or(1e9), t["fit"]["initial_cost"].value_or(0.0));
 }
 
+
+// Tests that --fitted-vehicle names a type that is fitted, each once,
+// before any fit (exit 2, nothing written): the example fits CRH380B-cone.
+TEST_F(IdentifyCliTest, FittedVehicleOutputsNameFittedTypesOnce) {
+  const fs::path setup = kIdentification / "crh380b_r1500.toml";
+  const fs::path result = dir_ / "result.toml";
+  RunResult r = identify(setup, result, fmt::format("--fitted-vehicle 'C70-loaded={}'",
+                                                     (dir_ / "a.toml").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("expected a fitted type (CRH380B-cone), got 'C70-loaded'"),
+            std::string::npos)
+      << r.output;
+  r = identify(setup, result,
+               fmt::format("--fitted-vehicle '{}' --fitted-vehicle 'CRH380B-cone={}'",
+                           (dir_ / "a.toml").string(), (dir_ / "b.toml").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("expected each fitted type once"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(result));
+  EXPECT_FALSE(fs::exists(dir_ / "a.toml"));
+}
 
 // Everything of a result but its wall time.
 std::string without_wall_time(const std::string& text) {

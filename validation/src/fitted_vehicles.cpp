@@ -189,15 +189,14 @@ std::string fitted_vehicle_toml(const FittedVehicles& fitted, const std::string&
   for (const ParameterEstimate& e : summary.parameters) values.push_back(e.estimate);
   // The type with the estimates set (its file is the library's).
   const sv::VehicleParameters base = fitted.parameters_with(name, values);
-  const sv::VehicleParameters& original = base;
   const fs::path folder = fs::absolute(out_file).parent_path();
   std::string out = fmt::format(
       "# {}: the library's {} with the values fitted by `railval identify`\n"
       "# (estimate +- one standard error, scaled by the residual variance).\n"
       "based_on = \"{}\"\nname = \"{}-fitted\"\ndescription = \"{} (fitted)\"\n",
       out_file.filename().string(), name,
-      fs::relative(fs::absolute(original.file), folder).generic_string(), name,
-      original.description);
+      fs::relative(fs::absolute(base.file), folder).generic_string(), name,
+      base.description);
   // Keys grouped by table, in the parameters' order.
   std::vector<std::string> tables;
   std::map<std::string, std::vector<std::size_t>> by_table;
@@ -208,7 +207,7 @@ std::string fitted_vehicle_toml(const FittedVehicles& fitted, const std::string&
     if (!by_table.contains(table)) tables.push_back(table);
     by_table[table].push_back(k);
   }
-  const std::vector<sv::ParameterInfo> infos = sv::list_parameters(original.template_name);
+  const std::vector<sv::ParameterInfo> infos = sv::list_parameters(base.template_name);
   for (const std::string& table : tables) {
     out += fmt::format("\n[{}]\n", table);
     std::vector<std::string> written;

@@ -14,7 +14,6 @@
 #include "railval/assessment/sections.hpp"
 #include "railval/simulation/case/run_case.hpp"
 #include "railval/simulation/vehicle/critical_speed.hpp"
-#include "railval/simulation/vehicle/static_preload.hpp"
 #include "railval/validation/campaign.hpp"
 #include "railval/validation/mpi_broadcast.hpp"
 #include "railval/validation/test_record.hpp"
@@ -143,8 +142,8 @@ Identification::Identification(const IdentificationSetup& setup,
     runs_.push_back(std::move(run));
   }
   fitted_ = std::make_unique<FittedVehicles>(setup_.parameters, vehicle_files, setup_.file);
-  for (const ScalarTarget& s : setup_.scalars) {
-    const std::vector<std::string> types = fitted_->fitted_types();
+  const std::vector<std::string> types = fitted_->fitted_types();
+  for (ScalarTarget& s : setup_.scalars) {
     if (!s.vehicle.empty() &&
         std::find(types.begin(), types.end(), s.vehicle) == types.end())
       throw_input_error({file, s.line, "scalar.vehicle"},
@@ -154,6 +153,7 @@ Identification::Identification(const IdentificationSetup& setup,
       throw_input_error({file, s.line, "scalar.vehicle"},
                         fmt::format("several types are fitted ({}): expected vehicle = \"NAME\"",
                                     fmt::join(types, ", ")));
+    if (s.vehicle.empty()) s.vehicle = types.front();  // the one fitted type
   }
 
   // Alignment from the start's theory, where a block asks for it.
@@ -163,16 +163,12 @@ Identification::Identification(const IdentificationSetup& setup,
     return x;
   }();
   for (std::size_t j = 0; j < runs_.size(); ++j) {
-    Run& run = runs_[j];
-    std::vector<acquisition::Record> theory;
-    for (Test& t : run.tests) {
-      std::vector<double> shifts;
-      if (t.aligned) {
-        if (theory.empty()) theory = simulate(j, start, caches_->base);
-        const std::size_t k = static_cast<std::size_t>(&t - run.tests.data());
-        shifts = t.residuals->estimate_alignment(theory[k]);
-      }
-      alignment_.push_back(std::move(shifts));
+    std::vector<acquisition::Record> theory;  // simulated once, when a test asks
+    for (std::size_t k = 0; k < runs_[j].tests.size(); ++k) {
+      Test& t = runs_[j].tests[k];
+      if (!t.aligned) continue;
+      if (theory.empty()) theory = simulate(j, start, caches_->base);
+      t.residuals->estimate_alignment(theory[k]);  // kept in the test's RecordResiduals
     }
   }
 
@@ -241,12 +237,12 @@ void Identification::scalar_residuals(const std::vector<double>& point, std::spa
                                       sv::ContactTableCache& cache) const {
   for (std::size_t i = 0; i < setup_.scalars.size(); ++i) {
     const ScalarTarget& s = setup_.scalars[i];
-    const std::string name = s.vehicle.empty() ? fitted_->fitted_types().front() : s.vehicle;
+    const std::string& name = s.vehicle;  // resolved when constructed
     const sv::VehicleType vehicle =
         sv::build_vehicle_type(fitted_->parameters_with(name, point), cache);
     double value = 0;
     if (s.quantity == "static_axle_load_kN") {
-      value = 1e-3 * vehicle.total_mass() * sv::kGravity / static_cast<double>(vehicle.wheelsets.size());
+      value = 1e-3 * vehicle.static_axle_load();
     } else {
       sv::CriticalSpeedOptions o;
       // A bisection to 1e-4 m/s, so the figure varies smoothly with the

@@ -26,10 +26,6 @@ namespace sv = vehicle;
 // 80 km/h, where Zhai is within 1 % of RK4).
 constexpr double kCreepStepFraction = 0.7;
 
-double static_axle_load(const sv::VehicleType& v) {
-  return v.total_mass() * sv::kGravity / static_cast<double>(v.wheelsets.size());
-}
-
 // The elongation each coupling starts with.
 double initial_elongation(const Coupling& c, InitialSlack slack) {
   const double half = 0.5 * c.connection.slack_m();
@@ -240,7 +236,7 @@ acquisition::RecordHeader train_record_header(const TrainModel& model,
       header.attributes[fmt::format("V{}.vehicle", i)] = v.name;
       header.attributes[fmt::format("V{}.mass_kg", i)] = fmt::format("{:.1f}", v.total_mass());
       header.attributes[fmt::format("V{}.static_axle_load_kN", i)] =
-          fmt::format("{:.4f}", 1e-3 * static_axle_load(v));
+          fmt::format("{:.4f}", 1e-3 * v.static_axle_load());
     }
   } else {
     header.attributes["vehicle"] = front.name;

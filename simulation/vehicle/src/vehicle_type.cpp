@@ -4,12 +4,18 @@
 
 #include <cmath>
 
+#include "railval/simulation/vehicle/static_preload.hpp"
+
 namespace railval::simulation::vehicle {
 
 double VehicleType::total_mass() const {
   double m = 0.0;
   for (const Body& b : bodies) m += b.mass;
   return m;
+}
+
+double VehicleType::static_axle_load() const {
+  return total_mass() * kGravity / static_cast<double>(wheelsets.size());
 }
 
 std::string VehicleType::validate() const {

@@ -108,6 +108,22 @@ fra_class = 5
   EXPECT_EQ(c.generation.length_m, 16384.0);  // 300 s at 27.8 m/s + 60 m, rounded up
 }
 
+// A case's vehicle may be a vehicle file beside it (railval identify's
+// --fitted-vehicle output): the file is the one read, not a library name.
+TEST(SimulationCaseTest, AVehicleFileBesideTheCaseIsTaken) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "case_vehicle_file";
+  fs::create_directories(dir);
+  const fs::path base = fs::path(RAILVAL_VEHICLES_DIR) / "crh380b.toml";
+  std::ofstream(dir / "variant.toml")
+      << "based_on = \"" << fs::relative(base, dir).generic_string()
+      << "\"\nname = \"CRH380B-variant\"\n";
+  std::ofstream(dir / "case.toml") << "vehicle = \"variant.toml\"\n[run]\nduration_s = 1.0\n"
+                                       "[speed]\nkmh = 80.0\n";
+  const SimulationCase c = read_simulation_case(dir / "case.toml", RAILVAL_VEHICLES_DIR);
+  EXPECT_EQ(c.vehicle_file, dir / "variant.toml");
+  EXPECT_FALSE(c.is_train());
+}
+
 TEST(SimulationCaseTest, BadFilesNameFileLineAndKey) {
   const std::string speed = "[speed]\nkmh = 80.0\n";
   auto expect = [&](const std::string& name, const std::string& text,
@@ -117,6 +133,9 @@ TEST(SimulationCaseTest, BadFilesNameFileLineAndKey) {
   };
   expect("v.toml", "vehicle = \"ICE\"\n[run]\nduration_s = 1.0\n" + speed,
          {"v.toml", "'vehicle'", "CRH380B, HXD3, reference-vehicle"});
+  // A vehicle file (a fitted variant) is taken relative to the case; a missing one is named.
+  expect("f.toml", "vehicle = \"fitted_missing.toml\"\n[run]\nduration_s = 1.0\n" + speed,
+         {"f.toml", "'vehicle'", "fitted_missing.toml", "does not exist"});
   expect("k.toml", "vehicle = \"CRH380B\"\n[run]\nduration_s = 1.0\nstep = 1e-4\n" + speed,
          {"k.toml", "row 4", "run.step", "unknown key"});
   expect("s.toml",

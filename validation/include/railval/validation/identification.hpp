@@ -72,8 +72,6 @@ class Identification {
   const FittedVehicles& fitted() const { return *fitted_; }
   std::size_t residual_count() const { return residual_count_; }
   const std::vector<ResidualGroup>& groups() const { return groups_; }
-  // Each time-history block's alignment shift [abscissa unit], per test.
-  const std::vector<std::vector<double>>& alignment() const { return alignment_; }
 
   // The residual vectors at the points, the simulations spread as said
   // above. Every rank calls it with the same points (root: the solver's;
@@ -109,7 +107,6 @@ class Identification {
   std::unique_ptr<FittedVehicles> fitted_;
   std::vector<Run> runs_;
   std::vector<ResidualGroup> groups_;
-  std::vector<std::vector<double>> alignment_;
   std::size_t residual_count_ = 0;
   std::size_t scalar_offset_ = 0;
   struct CachePool;

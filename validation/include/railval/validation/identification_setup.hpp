@@ -52,7 +52,7 @@ struct ScalarTarget {
   // "linear_critical_speed_kmh" (its linear stability limit on straight
   // track, critical_speed.hpp).
   std::string quantity;
-  std::string vehicle;  // library name; empty: the one fitted type
+  std::string vehicle;  // library name; empty: the one fitted type (set so by Identification)
   double measured = 0;  // in the quantity's unit
   double sigma = 1;     // measurement standard deviation, same unit
   std::int64_t line = 0;

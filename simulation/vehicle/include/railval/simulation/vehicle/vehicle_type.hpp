@@ -256,6 +256,9 @@ struct VehicleType {
            (track_support ? kTrackDofsPerWheelset * static_cast<int>(wheelsets.size()) : 0);
   }
   double total_mass() const;
+  // The vehicle's weight over its wheelsets [N]: the static axle load the
+  // records carry (static_axle_load_kN) and an identification can target.
+  double static_axle_load() const;
   // Empty when consistent, else what is wrong (indices, masses, tables).
   std::string validate() const;
 };
