@@ -828,24 +828,26 @@ FitSummary fit_parameters(const std::vector<FitParameter>& parameters, std::size
   Eigen::MatrixXd jacobian;
   Eigen::VectorXd gradient;
   const bool have_jacobian = best->cost->linearise(u_best, jacobian, gradient);
+  // sigma_min / sigma_max of the Jacobian in scaled units (0 when it is zero).
+  const double conditioning = [&] {
+    if (!have_jacobian) return 0.0;
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(jacobian).singularValues();
+    return sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+  }();
   if (!(dof > 0)) {
     out.covariance_message = fmt::format(
         "not computable: {} residuals for {} parameters leave no degree of freedom for s^2",
         residual_count, n);
   } else if (!have_jacobian) {
     out.covariance_message = "not computable: a residual is not finite near the optimum";
-  } else if (Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
-             svd.singularValues()[0] == 0.0 ||
-             svd.singularValues()[svd.singularValues().size() - 1] <
-                 1e-7 * svd.singularValues()[0]) {
+  } else if (conditioning < 1e-7) {
     // Ceres' own test for DENSE_SVD (below), made here first so that Ceres does
     // not log its refusal to stderr.
-    const Eigen::VectorXd& sv = svd.singularValues();
     out.covariance_message = fmt::format(
         "not computable: the Jacobian is rank deficient, sigma_min / sigma_max = {:.3g} in "
         "scaled units (Ceres Covariance DENSE_SVD needs >= sqrt(min_reciprocal_condition_number) "
         "= 1e-7); see the non-identifiable combinations",
-        sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0);
+        conditioning);
   } else {
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::DENSE_SVD;
@@ -871,13 +873,11 @@ FitSummary fit_parameters(const std::vector<FitParameter>& parameters, std::size
       out.correlation = cu.cwiseQuotient(sd * sd.transpose());
       out.covariance_ok = true;
     } else {
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
-      const Eigen::VectorXd& sv = svd.singularValues();
       out.covariance_message = fmt::format(
           "Ceres Covariance (DENSE_SVD) failed: the Jacobian is rank deficient, sigma_min / "
           "sigma_max = {:.3g} in scaled units (expected >= sqrt(min_reciprocal_condition_number) "
           "= 1e-7)",
-          sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0);
+          conditioning);
     }
   }
 
