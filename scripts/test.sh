@@ -8,6 +8,9 @@
 # Both leave out the tests labelled `extended` (further points of a
 # validation checked at others; `ctest --test-dir build/release -L extended`
 # runs them).
+# The asan and fuzz presets write line-table debug info only (-g1): the
+# sanitizers' reports keep file:line, the compile and link write a fraction
+# of the full -g information (build time).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

@@ -17,6 +17,7 @@
 #include "railval/commands.hpp"
 #include "railval/output_guard.hpp"
 #include "railval/simulation/vehicle/critical_speed.hpp"
+#include "railval/simulation/vehicle/critical_speed_step_check.hpp"
 #include "railval/simulation/vehicle/model_library.hpp"
 
 namespace railval::app {
@@ -37,6 +38,9 @@ struct CriticalSpeedCommandOptions {
   double run_s = 6.0;
   double distance_m = 600.0;
   std::string output;
+  bool check_step = false;
+  bool check_start = false;
+  double check_tolerance_pct = std::nan("");  // default 5 (with --check-step)
 };
 
 // A name of the library, or a vehicle file (a path ending in .toml).
@@ -71,6 +75,16 @@ void run_critical_speed(const CriticalSpeedCommandOptions& cli) {
   if (!linear && !limit_cycle && cli.method != "disturbance")
     throw InputError(
         fmt::format("--method: expected limit-cycle, disturbance or linear, got '{}'", cli.method));
+  if (linear && (cli.check_step || cli.check_start))
+    throw InputError(fmt::format(
+        "{}: the linear method has no time step and no start (an eigenvalue bisection)",
+        cli.check_step ? "--check-step" : "--check-start"));
+  if (cli.check_start && !limit_cycle)
+    throw InputError("--check-start: only the limit-cycle search has a start to check");
+  if (!std::isnan(cli.check_tolerance_pct) && !cli.check_step)
+    throw InputError("--check-tolerance-pct: only with --check-step");
+  const double tolerance = std::isnan(cli.check_tolerance_pct) ? 5.0 : cli.check_tolerance_pct;
+  require_positive(tolerance, "--check-tolerance-pct");
   const double kick_mm = std::isnan(cli.kick_mm) ? (limit_cycle ? 10.0 : 3.0) : cli.kick_mm;
   require_positive(kick_mm, "--kick-mm");
   const fs::path file = vehicle_file(cli);
@@ -104,8 +118,9 @@ void run_critical_speed(const CriticalSpeedCommandOptions& cli) {
   };
 
   sv::CriticalSpeedSummary s;
+  sv::CriticalSpeedOptions o;
+  sv::DisturbanceOptions d;
   if (linear || limit_cycle) {
-    sv::CriticalSpeedOptions o;
     o.speed_min = bracket.begin * kKmh;
     o.speed_max = bracket.end * kKmh;
     o.kick = kick_mm * 1e-3;
@@ -115,15 +130,14 @@ void run_critical_speed(const CriticalSpeedCommandOptions& cli) {
     o.on_speed = report;
     s = linear ? sv::linear_critical_speed(vehicle, o) : sv::nonlinear_critical_speed(vehicle, o);
   } else {
-    sv::DisturbanceOptions o;
-    o.speed_min = bracket.begin * kKmh;
-    o.speed_max = bracket.end * kKmh;
-    o.kick = kick_mm * 1e-3;
-    o.distance = cli.distance_m;
-    o.window = std::min(o.window, cli.distance_m / 2.0);
-    o.step = cli.step_s;
-    o.on_speed = report;
-    s = sv::disturbance_critical_speed(vehicle, o);
+    d.speed_min = bracket.begin * kKmh;
+    d.speed_max = bracket.end * kKmh;
+    d.kick = kick_mm * 1e-3;
+    d.distance = cli.distance_m;
+    d.window = std::min(d.window, cli.distance_m / 2.0);
+    d.step = cli.step_s;
+    d.on_speed = report;
+    s = sv::disturbance_critical_speed(vehicle, d);
   }
 
   fmt::print("{}: {}\n", vehicle.name, s.brief(cli.method.c_str()));
@@ -156,6 +170,28 @@ void run_critical_speed(const CriticalSpeedCommandOptions& cli) {
     fmt::print("written: {} (the speeds tried)\n", cli.output);
   }
   if (!advice.empty()) throw std::runtime_error("no critical speed established: " + advice);
+
+  // The checks: a result that moves with the step or the start is said to,
+  // and is not established (exit 1).
+  std::string failed;
+  if (cli.check_step) {
+    fmt::print(stderr, "step check: the decisive speeds again at {:g} s ...\n", cli.step_s / 2);
+    const sv::SearchStepCheck c =
+        limit_cycle ? sv::check_limit_cycle_step(vehicle, o, s, tolerance * 1e-2)
+                    : sv::check_disturbance_step(vehicle, d, s, tolerance * 1e-2);
+    fmt::print("step check: {} [{:.1f} s simulated, {:.1f} s wall]\n", c.verdict,
+               c.simulated_seconds, c.wall_seconds);
+    if (!c.converged) failed = "the result depends on the step";
+  }
+  if (cli.check_start) {
+    fmt::print(stderr, "start check: the search again from a {:g} mm kick ...\n", kick_mm / 2);
+    const sv::SearchStartCheck c = sv::check_limit_cycle_start(vehicle, o, s);
+    fmt::print("start check: {} [{:.1f} s simulated, {:.1f} s wall]\n", c.verdict,
+               c.second.simulated_seconds, c.second.wall_seconds);
+    if (!c.agrees) failed += std::string(failed.empty() ? "" : " and ") + "the result depends on the start";
+  }
+  if (!failed.empty())
+    throw std::runtime_error("critical speed not established: " + failed + " (above)");
 }
 
 }  // namespace
@@ -187,12 +223,29 @@ void add_critical_speed_command(CLI::App& app) {
   sub->add_option("--distance-m", cli->distance_m, "disturbance: metres run at each speed")
       ->capture_default_str();
   sub->add_option("-o,--output", cli->output, "trace CSV: one row per speed tried");
+  sub->add_flag("--check-step", cli->check_step,
+                "rerun the search's decisive speeds at half the step (a quarter when half "
+                "disagrees) and say whether the result holds; exit 1 when it does not");
+  sub->add_option("--check-tolerance-pct", cli->check_tolerance_pct,
+                  "--check-step: largest change of the cycle's amplitude and frequency, in % "
+                  "(default 5)");
+  sub->add_flag("--check-start", cli->check_start,
+                "limit-cycle: the search again from half the kick; exit 1 when it ends "
+                "elsewhere (more than one cycle lives)");
   sub->footer(
       "limit-cycle: alive while W1's half peak-to-peak over the last second exceeds 1 mm.\n"
       "disturbance: stable when W1's motion over the last 100 m is below a tenth of the kick;\n"
       "  bisection to 0.9 km/h. linear: bisection to 0.36 km/h.\n"
       "Columns: speed_kmh,speed_m_per_s, then w1_amplitude_mm,diverged (1: left its contact\n"
-      "table, amplitude empty) or, for linear, growth_per_s (> 0: unstable).");
+      "table, amplitude empty) or, for linear, growth_per_s (> 0: unstable).\n"
+      "--check-step: limit-cycle reruns the critical speed and the next one down from the\n"
+      "  state the search entered them with (2 x 2 x --run-s simulated at half the step, ~4x\n"
+      "  the cost of those two speeds); disturbance reruns the last stable and unstable speeds\n"
+      "  (~4x two speeds). Converged when every decisive speed keeps its verdict and the\n"
+      "  cycle's amplitude and frequency move within the tolerance; otherwise a quarter step\n"
+      "  decides between 'use HALF s' and 'not converged'.\n"
+      "--check-start: the whole search again (its cost once more).\n"
+      "Example: railval critical-speed C70-loaded --check-step --check-start");
   sub->callback([cli] { run_critical_speed(*cli); });
 }
 

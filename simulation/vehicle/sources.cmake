@@ -8,6 +8,7 @@ list(APPEND RAILVAL_SIMULATION_VEHICLE_SOURCES
   vehicle/src/vehicle_type.cpp)
 list(APPEND RAILVAL_SIMULATION_VEHICLE_SOURCES
   vehicle/src/critical_speed.cpp
+  vehicle/src/critical_speed_step_check.cpp
   vehicle/src/integrators.cpp
   vehicle/src/linear_analysis.cpp
   vehicle/src/static_equilibrium.cpp

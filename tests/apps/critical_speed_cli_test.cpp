@@ -140,6 +140,35 @@ TEST_F(CriticalSpeedCliTest, DisturbanceCriticalSpeedAboveTheBracketIsReported) 
   EXPECT_LT(trace[0][2], 0.3);  // mm: a tenth of the 3 mm kick
 }
 
+// --check-step and --check-start on the reference vehicle on DYTSI's table
+// (its ~7 mm flange-contact cycle; the study in step_convergence_test.cpp):
+// from 5 mm at 432 km/h (the 120 m/s start; from 259.2 km/h neither
+// 5 nor 10 mm reaches the cycle) it lives down to 223.2 km/h at 5e-5 s and
+// dies at 216 km/h; the two decisive speeds rerun at 2.5e-5 s keep their
+// verdicts and the cycle moves by less than 5 % (the study: 2.6 %), so the
+// verdict is "converged" and the exit status 0; --check-start repeats the
+// search from 2.5 mm. The exit status follows the printed verdicts.
+TEST_F(CriticalSpeedCliTest, CheckStepAndStartSayWhetherTheResultHoldsLong) {
+  const auto r = run_railval(
+      "critical-speed reference-vehicle-dytsi-table --speed-kmh 200:432 --kick-mm 5 "
+      "--check-step --check-start");
+  const bool step_ok = r.output.find("step check: converged within") != std::string::npos;
+  const bool start_ok = r.output.find("start check: the same from both starts") != std::string::npos;
+  EXPECT_NE(r.output.find("the cycle from a 5 mm kick of every wheelset at 432.0 km/h"),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(step_ok) << r.output;
+  EXPECT_NE(r.output.find("at 5e-05 s: 223.2 km/h alive"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at 2.5e-05 s: 223.2 km/h alive"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("216.0 km/h dead"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("start check: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, step_ok && start_ok ? 0 : 1) << r.output;
+  if (!start_ok)
+    EXPECT_NE(r.output.find("critical speed not established: the result depends on the start"),
+              std::string::npos)
+        << r.output;
+}
+
 TEST_F(CriticalSpeedCliTest, BadOptionsAndVehiclesExitTwoAndWriteNothing) {
   const auto out = dir_ / "trace.csv";
   const std::string o = fmt::format(" -o '{}'", out.string());
@@ -165,6 +194,22 @@ TEST_F(CriticalSpeedCliTest, BadOptionsAndVehiclesExitTwoAndWriteNothing) {
   r = run_railval("critical-speed C70-empty --run-s 1" + o);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--run-s"), std::string::npos) << r.output;
+  // The checks need a time step and, for --check-start, a start.
+  r = run_railval("critical-speed C70-empty --method linear --check-step" + o);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-step: the linear method has no time step"), std::string::npos)
+      << r.output;
+  r = run_railval("critical-speed C70-empty --method disturbance --check-start" + o);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-start: only the limit-cycle search"), std::string::npos)
+      << r.output;
+  r = run_railval("critical-speed C70-empty --check-tolerance-pct 2" + o);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-tolerance-pct: only with --check-step"), std::string::npos)
+      << r.output;
+  r = run_railval("critical-speed C70-empty --check-step --check-tolerance-pct -1" + o);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-tolerance-pct"), std::string::npos) << r.output;
   r = run_railval(fmt::format("critical-speed '{}'", (dir_ / "missing.toml").string()) + o);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("missing.toml"), std::string::npos) << r.output;

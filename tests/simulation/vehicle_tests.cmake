@@ -14,6 +14,7 @@ railval_add_test(simulation_vehicle_tests
     vehicle/integrators_test.cpp
     vehicle/kinematic_oscillation_test.cpp
     vehicle/linear_analysis_test.cpp
+    vehicle/step_convergence_test.cpp
     vehicle/stick_slip_friction_test.cpp
     vehicle/track_support_test.cpp
     vehicle/vehicle_dynamics_test.cpp
@@ -28,7 +29,10 @@ railval_add_test(simulation_vehicle_tests
   # the kinematic oscillation on the free wheelset. The loaded wagon's
   # steady curving (6 min under ASan): the empty wagon runs the same
   # three-piece-bogie code there.
-  LONG "*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel:*SteadyCurvingAt90KmhOnSeed001sCurve/*:*ShortDisturbanceRunDecays/Loaded:Car/ZhaiStepTest.ZhaiAgreesWithRungeKutta/1:CriticalSpeedTest.HuntingCycleFollowedDownInSpeed:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/1:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/2")
+  # The step study: every step and RK4, minutes per vehicle; its checks at
+  # the default step (a search each, ~10-30 s) are long.
+  EXTENDED "*StepConvergence.Study*"
+  LONG "*StepConvergence.DefaultStep*:StepConvergenceIssueCase.*:*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel:*SteadyCurvingAt90KmhOnSeed001sCurve/*:*ShortDisturbanceRunDecays/Loaded:Car/ZhaiStepTest.ZhaiAgreesWithRungeKutta/1:CriticalSpeedTest.HuntingCycleFollowedDownInSpeed:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/1:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/2")
 target_include_directories(simulation_vehicle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle)
 target_compile_definitions(simulation_vehicle_tests PRIVATE
   RAILVAL_PROFILES_DIR="${PROJECT_SOURCE_DIR}/datasets/profiles"

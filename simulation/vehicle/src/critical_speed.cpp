@@ -50,9 +50,14 @@ std::string CriticalSpeedSummary::brief(const char* what) const {
           ? std::string("hunting frequency not measured (fewer than two cycles in the last "
                         "second: a longer --run-s)")
           : fmt::format("hunting {:.2f} Hz", frequency_hz);
-  return fmt::format("{} critical speed {:.1f} km/h ({:.2f} m/s), {}; {} speeds, "
+  // A limit cycle depends on how it was reached: say where it came from.
+  const std::string origin =
+      start_kick > 0.0 ? fmt::format(", the cycle from a {:g} mm kick of every wheelset at {:.1f} km/h",
+                                     start_kick * 1e3, start_speed * 3.6)
+                       : std::string();
+  return fmt::format("{} critical speed {:.1f} km/h ({:.2f} m/s), {}{}; {} speeds, "
                      "{:.1f} s simulated, {:.1f} s wall",
-                     what, speed * 3.6, speed, frequency, evaluations, simulated_seconds,
+                     what, speed * 3.6, speed, frequency, origin, evaluations, simulated_seconds,
                      wall_seconds);
 }
 
@@ -112,77 +117,88 @@ CriticalSpeedSummary linear_critical_speed(const VehicleType& vehicle,
   return s;
 }
 
+CycleResponse limit_cycle_response(const VehicleType& vehicle, double speed,
+                                   const CriticalSpeedOptions& o, VehicleState& state,
+                                   VehicleWorkspace& ws) {
+  const TrackInput track;
+  const Eigen::Index y1 = kBodyDofs * vehicle.wheelsets.front().body + kY;
+  const long long steps = std::llround(o.run_time / o.step);
+  const long long last_second = std::llround(1.0 / o.step);
+  state.motion.speed = speed;
+  state.time = 0.0;
+  // Over the last two seconds: the range of the second before last sets
+  // the mid-range and a hysteresis band (a quarter of the half range), the
+  // last second's range is the amplitude and its upward passages through
+  // the band (contact jumps add jitter that plain zero crossings would
+  // count) the frequency.
+  double lo = 0.0, hi = 0.0, mid = 0.0, band = 0.0;
+  CycleResponse r;
+  int crossings = 0;
+  double first_crossing = 0.0, last_crossing = 0.0;
+  bool below = false;
+  r.diverged = step_vehicle(o.integrator, vehicle, track, state, ws, o.step, steps,
+                            [&](long long k1) {
+                              const long long k = k1 - 1;
+                              const double y = state.q[y1];
+                              if (k == steps - 2 * last_second || k == steps - last_second) {
+                                r.before = 0.5 * (hi - lo);
+                                mid = 0.5 * (lo + hi);
+                                band = 0.125 * (hi - lo);
+                                lo = hi = y;
+                              }
+                              lo = std::min(lo, y);
+                              hi = std::max(hi, y);
+                              if (k < steps - last_second) return true;
+                              if (y < mid - band) below = true;
+                              if (below && y > mid + band) {
+                                below = false;
+                                last_crossing = state.time;
+                                if (crossings++ == 0) first_crossing = state.time;
+                              }
+                              return true;
+                            })
+                   .has_value();
+  r.simulated_seconds = state.time;
+  state.time = 0.0;
+  r.amplitude = r.diverged ? std::numeric_limits<double>::infinity() : 0.5 * (hi - lo);
+  r.frequency_hz = crossings > 1 ? (crossings - 1) / (last_crossing - first_crossing)
+                                 : std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
 CriticalSpeedSummary nonlinear_critical_speed(const VehicleType& vehicle,
                                               const CriticalSpeedOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   CriticalSpeedSummary s;
+  s.start_speed = o.speed_max;
+  s.start_kick = o.kick;
   VehicleState state(vehicle);
   VehicleWorkspace ws(vehicle);
-  const TrackInput track;
   VehicleStart start;
   start.motion = {0.0, o.speed_max, 0.0};
   start.kick_every = o.kick;
-  if (!start_vehicle(vehicle, track, {}, start, state, ws).converged) return s;
-  const Eigen::Index y1 = kBodyDofs * vehicle.wheelsets.front().body + kY;
-  const long long steps = std::llround(o.run_time / o.step);
-  const long long last_second = std::llround(1.0 / o.step);
+  if (!start_vehicle(vehicle, TrackInput{}, {}, start, state, ws).converged) return s;
   // Speeds max - i step (a running difference would carry its rounding on).
   for (long long i = 0;; ++i) {
     const double v = o.speed_max - static_cast<double>(i) * o.speed_step;
     if (v < o.speed_min - 1e-9) break;
-    state.motion.speed = v;
-    // Over the last two seconds: the range of the second before last sets
-    // the mid-range and a hysteresis band (a quarter of the half range), the
-    // last second's range is the amplitude and its upward passages through
-    // the band (contact jumps add jitter that plain zero crossings would
-    // count) the frequency.
-    double lo = 0.0, hi = 0.0, mid = 0.0, band = 0.0, before = 0.0;  // before: m, that second's half range
-    int crossings = 0;
-    double first_crossing = 0.0, last_crossing = 0.0;
-    bool below = false;
-    const bool diverged =
-        step_vehicle(Integrator::kZhai, vehicle, track, state, ws, o.step, steps,
-                     [&](long long k1) {
-                       const long long k = k1 - 1;
-                       const double y = state.q[y1];
-                       if (k == steps - 2 * last_second || k == steps - last_second) {
-                         before = 0.5 * (hi - lo);
-                         mid = 0.5 * (lo + hi);
-                         band = 0.125 * (hi - lo);
-                         lo = hi = y;
-                       }
-                       lo = std::min(lo, y);
-                       hi = std::max(hi, y);
-                       if (k < steps - last_second) return true;
-                       if (y < mid - band) below = true;
-                       if (below && y > mid + band) {
-                         below = false;
-                         last_crossing = state.time;
-                         if (crossings++ == 0) first_crossing = state.time;
-                       }
-                       return true;
-                     })
-            .has_value();
-    s.simulated_seconds += state.time;
-    state.time = 0.0;
+    auto entry = std::make_shared<const VehicleState>(state);
+    const CycleResponse r = limit_cycle_response(vehicle, v, o, state, ws);
+    s.simulated_seconds += r.simulated_seconds;
     ++s.evaluations;
-    if (diverged) {  // flange climbing at this speed: the cycle does not exist as such
-      s.trace.emplace_back(v, std::numeric_limits<double>::infinity());
-      if (o.on_speed) o.on_speed(v, std::numeric_limits<double>::infinity());
-      break;
-    }
-    const double amplitude = 0.5 * (hi - lo);
-    s.trace.emplace_back(v, amplitude);
-    if (o.on_speed) o.on_speed(v, amplitude);
-    if (amplitude < o.alive_amplitude) break;  // the cycle died
-    if (i == 0 && amplitude < 0.9 * before) {  // still the kick's decay
+    s.trace.emplace_back(v, r.amplitude);
+    s.cycles.push_back(r);
+    if (o.on_speed) o.on_speed(v, r.amplitude);
+    // Flange climbing at this speed: the cycle does not exist as such.
+    if (r.diverged || r.amplitude < o.alive_amplitude) break;  // or the cycle died
+    if (i == 0 && r.amplitude < 0.9 * r.before) {  // still the kick's decay
       s.decaying_at_top = true;
       break;
     }
     s.found = true;
     s.speed = v;
-    s.frequency_hz = crossings > 1 ? (crossings - 1) / (last_crossing - first_crossing)
-                                   : std::numeric_limits<double>::quiet_NaN();
+    s.frequency_hz = r.frequency_hz;
+    s.critical_entry = std::move(entry);
   }
   s.wall_seconds = seconds_since(t0);
   return s;
@@ -206,7 +222,7 @@ DisturbanceResponse disturbance_response(const VehicleType& vehicle, double spee
   const long long window = std::llround(o.window / speed / o.step);
   std::vector<double> y;
   y.reserve(static_cast<std::size_t>(window) + 1);
-  if (step_vehicle(Integrator::kZhai, vehicle, track, state, ws, o.step, steps, [&](long long k) {
+  if (step_vehicle(o.integrator, vehicle, track, state, ws, o.step, steps, [&](long long k) {
         if (k - 1 >= steps - window) y.push_back(state.q[y1]);
         return true;
       })) {
@@ -242,7 +258,7 @@ CriticalSpeedSummary disturbance_critical_speed(const VehicleType& vehicle,
         s.simulated_seconds += o.distance / v;
         ++s.evaluations;
         if (o.on_speed) o.on_speed(v, s.trace.back().second);
-        return std::pair{r.diverged || r.amplitude >= o.decayed_fraction * o.kick, r.frequency_hz};
+        return std::pair{r.unstable(o), r.frequency_hz};
       },
       s);
   s.wall_seconds = seconds_since(t0);

@@ -534,7 +534,7 @@ TEST(ModelLibraryTest, ThreePieceBogieFilesAreChecked) {
 
 TEST(ModelLibraryTest, ListsTheShippedLibrarySortedByName) {
   const std::vector<LibraryEntry> entries = list_library(kVehicles);
-  ASSERT_EQ(entries.size(), 5u);
+  ASSERT_EQ(entries.size(), 6u);
   EXPECT_EQ(entries[0].name, "C70-empty");
   EXPECT_EQ(entries[1].name, "C70-loaded");
   EXPECT_EQ(entries[2].name, "CRH380B");
@@ -542,6 +542,7 @@ TEST(ModelLibraryTest, ListsTheShippedLibrarySortedByName) {
   EXPECT_EQ(entries[3].name, "HXD3");
   EXPECT_EQ(entries[4].name, "reference-vehicle");
   EXPECT_EQ(entries[4].file, kReference);
+  EXPECT_EQ(entries[5].name, "reference-vehicle-dytsi-table");  // its variant on DYTSI's table
   for (const auto& e : entries) {
     const char* expected = e.name.rfind("C70", 0) == 0 ? "three_piece_bogie"
                            : e.name == "HXD3"          ? "three_axle_bogie"

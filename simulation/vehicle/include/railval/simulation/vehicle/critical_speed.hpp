@@ -16,6 +16,7 @@
 //    whose linearisation at rest is meaningless.
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,12 +46,21 @@ struct CriticalSpeedOptions {
   // jump at +-0.25 mm, across which the wheelsets chatter with ~0.3 mm at
   // any speed (docs/validation.md); that is not hunting.
   double alive_amplitude = 1e-3;
-  double step = 1e-4;  // s, Zhai
+  double step = 1e-4;  // s
+  Integrator integrator = Integrator::kZhai;  // RK4: the reference of the step study
   // Called after each speed is evaluated with (speed m/s, the trace value:
   // growth 1/s or amplitude m), for progress; may be empty.
   std::function<void(double, double)> on_speed;
 };
 
+// The limit-cycle search's measure at one speed (limit_cycle_response).
+struct CycleResponse {
+  double amplitude = 0.0;  // m, half range of W1's y over the last second
+  double before = 0.0;     // m, the same over the second before (decay test at the top)
+  double frequency_hz = 0.0;  // upward passages through the mid-range band; NaN: < 2 of them
+  bool diverged = false;      // left its contact table
+  double simulated_seconds = 0.0;
+};
 struct CriticalSpeedSummary {
   bool found = false;
   double speed = 0.0;            // m/s
@@ -63,8 +73,22 @@ struct CriticalSpeedSummary {
   // second's range below 0.9 of the second's before): no cycle was
   // established there, so no speed below can be said to keep one.
   bool decaying_at_top = false;
+  // Limit cycle: where its cycle came from (the kick of every wheelset at
+  // the top speed), and the state at which the run at `speed` began (the
+  // end of the speed above, or the kicked start), from which its decisive
+  // speeds are rerun at other steps (critical_speed_step_check.hpp).
+  double start_speed = 0.0;  // m/s
+  double start_kick = 0.0;   // m
+  std::shared_ptr<const VehicleState> critical_entry;
+  std::vector<CycleResponse> cycles;  // limit cycle: one per trace entry
   std::string brief(const char* what) const;
 };
+
+// `run_time` s at `speed` from `state` (carried on: the next speed starts
+// where this one ended).
+CycleResponse limit_cycle_response(const VehicleType& vehicle, double speed,
+                                   const CriticalSpeedOptions& options, VehicleState& state,
+                                   VehicleWorkspace& workspace);
 
 struct DisturbanceOptions {
   double speed_min = 5.0, speed_max = 60.0;  // m/s, bracket (the low end must be stable)
@@ -75,7 +99,8 @@ struct DisturbanceOptions {
   // `window` metres, about its mean there, is below decayed_fraction * kick.
   double window = 100.0;          // m
   double decayed_fraction = 0.1;  // -
-  double step = 1e-4;             // s, Zhai
+  double step = 1e-4;             // s
+  Integrator integrator = Integrator::kZhai;
   // As CriticalSpeedOptions::on_speed (amplitude m; infinity: diverged).
   std::function<void(double, double)> on_speed;
 };
@@ -85,6 +110,10 @@ struct DisturbanceResponse {
   double amplitude = 0.0;
   double frequency_hz = 0.0;
   bool diverged = false;  // left its contact table (flange climbing): unstable
+  // The search's verdict: not decayed (or diverged).
+  bool unstable(const DisturbanceOptions& o) const {
+    return diverged || amplitude >= o.decayed_fraction * o.kick;
+  }
 };
 DisturbanceResponse disturbance_response(const VehicleType& vehicle, double speed,
                                          const DisturbanceOptions& options);
