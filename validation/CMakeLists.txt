@@ -8,6 +8,7 @@ railval_add_module(validation
   SOURCES
     src/campaign.cpp
     src/campaign_runner.cpp
+    src/case_step_check.cpp
     src/compare_manifest.cpp
     src/comparison.cpp
     src/fit_solver.cpp
@@ -20,6 +21,7 @@ railval_add_module(validation
     src/mpi_executor.cpp
     src/formation_table.cpp
     src/positions.cpp
+    src/record_window.cpp
     src/residual_blocks.cpp
     src/run_stamp.cpp
     src/sample_statistics.cpp

@@ -2,6 +2,7 @@
 railval_add_test(validation_tests
   SOURCES
     campaign_test.cpp
+    case_step_check_test.cpp
     compare_manifest_test.cpp
     comparison_test.cpp
     fit_solver_test.cpp
