@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <regex>
 #include <string>
@@ -131,6 +132,87 @@ force_kN = -300.0
   EXPECT_NE(r.output.find("simulation stopped at t ="), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(files_in_dir(), 1u);  // the case file only: no temporary left
+}
+
+TEST_F(SimulateCliTest, CheckStepPrintsAVerdictAndExitsByIt) {
+  // 1 s of the reference vehicle at 1e-4 s; the check reruns it at 5e-5 s
+  // (and 2.5e-5 s when they differ), seconds in all.
+  const auto case_file = write("case.toml", short_case(1.0));
+  const auto out = dir_ / "run.csv";
+  const auto check = dir_ / "check.csv";
+  const auto r = run_railval(fmt::format("simulate '{}' -o '{}' --check-step --check-output '{}'",
+                                         case_file.string(), out.string(), check.string()));
+  std::smatch verdict;
+  ASSERT_TRUE(std::regex_search(r.output, verdict, std::regex("step check: ([^\n]*)\n"))) << r.output;
+  fmt::print("[figure] reference vehicle, class 6, 80 km/h, 0-1 s: {}\n", verdict[1].str());
+  const bool converged = verdict[1].str().starts_with("converged within ");
+  EXPECT_EQ(r.exit_code, converged ? 0 : 1) << r.output;
+  if (!converged) {
+    EXPECT_NE(r.output.find("step check failed: "), std::string::npos) << r.output;
+    EXPECT_TRUE(std::regex_search(verdict[1].str(),
+                                  std::regex("^(step too large for this case: use 5e-05 s|not "
+                                             "converged down to 2.5e-05 s)")))
+        << verdict[1].str();
+  }
+  EXPECT_NE(r.output.find("check at 5e-05 s: started"), std::string::npos) << r.output;
+  // The record is written either way: the run is valid at the case's step.
+  EXPECT_EQ(railval::acquisition::read_record(out).rows(), 1001u);
+  std::ifstream csv(check);
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  EXPECT_EQ(header,
+            "position,vehicle,index,unit,value_at_step,value_at_half_step,value_at_quarter_step,"
+            "change_pct,change_pct_half_to_quarter");
+  EXPECT_EQ(first.rfind("0,reference-vehicle,derailment_coefficient,-,", 0), 0u) << first;
+
+  // A tolerance below any change the halved step makes (a millionth of a
+  // per cent: the runs differ at least in rounding) fails the check: exit
+  // 1, the record still written, the h/4 column filled.
+  std::filesystem::remove(out);
+  const auto strict = run_railval(
+      fmt::format("simulate '{}' -o '{}' --check-step --check-tolerance-pct 1e-6 --check-output '{}'",
+                  case_file.string(), out.string(), check.string()));
+  EXPECT_EQ(strict.exit_code, 1) << strict.output;
+  EXPECT_NE(strict.output.find("step check failed: "), std::string::npos) << strict.output;
+  EXPECT_NE(strict.output.find("check at 2.5e-05 s: started"), std::string::npos) << strict.output;
+  EXPECT_EQ(railval::acquisition::read_record(out).rows(), 1001u);
+  std::ifstream strict_csv(check);
+  std::getline(strict_csv, header);
+  std::getline(strict_csv, first);
+  EXPECT_TRUE(std::regex_match(first, std::regex("0,reference-vehicle,derailment_coefficient,-,"
+                                                 "[^,]+,[^,]+,[^,]+,[^,]+,[^,]+")))
+      << first;
+}
+
+TEST_F(SimulateCliTest, CheckOptionsAreRefusedNamingTheOption) {
+  const auto case_file = write("case.toml", short_case(1.0));
+  const auto out = dir_ / "run.csv";
+  const auto simulate = [&](const std::string& extra) {
+    return run_railval(
+        fmt::format("simulate '{}' -o '{}' {}", case_file.string(), out.string(), extra));
+  };
+  for (const char* bad : {"--check-step --check-window 0.5:2",   // beyond the 1 s run
+                          "--check-step --check-window -1:0.5",  // before its start
+                          "--check-step --check-window 0.8:0.2",  // empty
+                          "--check-step --check-window 0.2",      // not T0:T1
+                          "--check-window 0:0.5"}) {              // without --check-step
+    const auto r = simulate(bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find("--check-window"), std::string::npos) << bad << "\n" << r.output;
+  }
+  auto r = simulate("--check-output x.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-output"), std::string::npos) << r.output;
+  r = simulate("--check-step --check-tolerance-pct 0");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-tolerance-pct"), std::string::npos) << r.output;
+  // The check's output is guarded like -o: not the record, not an input.
+  r = simulate(fmt::format("--check-step --check-output '{}'", out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-output"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(files_in_dir(), 1u);  // the case only
 }
 
 }  // namespace
