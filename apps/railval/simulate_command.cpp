@@ -39,7 +39,7 @@ struct SimulateOptions {
   bool check_step = false;
   std::string check_window;  // "T0:T1" [s]; empty: the whole run
   double check_tolerance_pct = 5.0;
-  std::string check_output;  // CHECK.csv; empty: none
+  std::string check_output;        // CHECK.csv; empty: none
   std::string check_option_given;  // the first of --check-window/-tolerance-pct/-output given
 };
 
@@ -56,10 +56,10 @@ validation::StepWindow check_window(const std::optional<Interval>& given,
 
 // Reruns the window at h/2 (h/4) after the main run; the figures at h come
 // from the main run's window. Progress on stderr as the main run's.
-validation::CaseStepCheck run_step_check(const SimulateOptions& cli,
-                                         const simulation::PreparedCase& prepared,
-                                         const validation::StepWindow& window,
-                                         const std::vector<assessment::VehicleSummaryRow>& at_step) {
+validation::CaseStepCheck run_step_check(
+    const SimulateOptions& cli, const simulation::PreparedCase& prepared,
+    const validation::StepWindow& window,
+    const std::vector<assessment::VehicleSummaryRow>& at_step) {
   std::optional<acquisition::Progress> bar;
   double current = 0.0;
   const validation::CaseStepCheck check = validation::check_case_step(
@@ -67,11 +67,12 @@ validation::CaseStepCheck run_step_check(const SimulateOptions& cli,
       [&](double step, double t, double end, double factor) {
         if (!bar || step != current) {
           if (bar) bar->finish();
-          bar.emplace(fmt::format("check at {:g} s", step), acquisition::Progress::terminal_or_log());
+          bar.emplace(fmt::format("check at {:g} s", step),
+                      acquisition::Progress::terminal_or_log());
           current = step;
         }
-        bar->update(t / end, fmt::format("{:.2f} s of {:g} s simulated, {:.2f}x real time", t, end,
-                                         factor));
+        bar->update(t / end,
+                    fmt::format("{:.2f} s of {:g} s simulated, {:.2f}x real time", t, end, factor));
       });
   if (bar) bar->finish();
   return check;
@@ -113,7 +114,8 @@ void run_simulate(const SimulateOptions& cli) {
   // Everything the run reads is read now: the case, vehicle files, profiles, irregularities.
   refuse_outputs_over_read_inputs(outputs);
   std::optional<validation::StepWindow> window;
-  if (cli.check_step) window = check_window(given_window, prepared);  // before the run: refused early
+  if (cli.check_step)
+    window = check_window(given_window, prepared);  // before the run: refused early
 
   // More than 2 GB of values: say so before the run (a [record] list or a
   // longer output interval keeps less).
@@ -131,8 +133,8 @@ void run_simulate(const SimulateOptions& cli) {
   std::optional<validation::WindowAssessment> at_step;
   std::optional<validation::TeeWriter> tee;
   if (window) {
-    at_step.emplace(prepared, *window, fmt::format("{} at step {:g} s", cli.case_file,
-                                                   prepared.options().step));
+    at_step.emplace(prepared, *window,
+                    fmt::format("{} at step {:g} s", cli.case_file, prepared.options().step));
     tee.emplace(*writer, at_step->writer());
   }
   acquisition::RecordWriter& sink = tee ? static_cast<acquisition::RecordWriter&>(*tee) : *writer;
@@ -145,8 +147,8 @@ void run_simulate(const SimulateOptions& cli) {
                                                   t, duration, factor));
       });
   progress.finish();
-  fmt::print("{}: {}\n{}\n", c.title, c.is_train() ? c.formation : prepared.model().vehicles[0].type->name,
-             summary.brief());
+  fmt::print("{}: {}\n{}\n", c.title,
+             c.is_train() ? c.formation : prepared.model().vehicles[0].type->name, summary.brief());
   // Never a partial or invalid record: the writer removes its temporary
   // file unless committed.
   if (!summary.ok()) throw std::runtime_error("simulation failed; no output written");
@@ -158,10 +160,11 @@ void run_simulate(const SimulateOptions& cli) {
       run_step_check(cli, prepared, *window, at_step->finish().rows);
   fmt::print("step check: {}\n", check.verdict);
   // Steps are the cost (2 T1/D of the main run's when converged, 6 T1/D when not).
-  fmt::print("step check cost: {} steps, {:.2f}x the main run's {}; {:.3f} s simulated in {:.2f} s "
-             "wall (main run {:.2f} s)\n",
-             check.steps, summary.steps > 0 ? double(check.steps) / double(summary.steps) : 0.0,
-             summary.steps, check.simulated_seconds, check.wall_seconds, summary.wall_seconds);
+  fmt::print(
+      "step check cost: {} steps, {:.2f}x the main run's {}; {:.3f} s simulated in {:.2f} s "
+      "wall (main run {:.2f} s)\n",
+      check.steps, summary.steps > 0 ? double(check.steps) / double(summary.steps) : 0.0,
+      summary.steps, check.simulated_seconds, check.wall_seconds, summary.wall_seconds);
   if (!cli.check_output.empty()) {
     acquisition::write_file_atomically(check_csv, validation::step_check_csv(check));
     fmt::print("written: {}\n", cli.check_output);
@@ -201,9 +204,9 @@ void add_simulate_command(CLI::App& app) {
       sub->add_option("--check-tolerance-pct", cli->check_tolerance_pct,
                       "largest relative change of an index from h to h/2 accepted [%]")
           ->capture_default_str();
-  CLI::Option* check_output = sub->add_option(
-      "--check-output", cli->check_output,
-      "CHECK.csv: each vehicle's index at h, h/2 (h/4) and the changes [%]");
+  CLI::Option* check_output =
+      sub->add_option("--check-output", cli->check_output,
+                      "CHECK.csv: each vehicle's index at h, h/2 (h/4) and the changes [%]");
   // Runs while the command line is parsed (after --library, before the
   // check for CASE.toml and -o) and ends the command like --help does.
   sub->add_flag_callback(
@@ -232,9 +235,9 @@ void add_simulate_command(CLI::App& app) {
       "  railval simulate datasets/cases/crh380b_class5_straight.toml -o out/crh380b.h5 "
       "--check-step \\\n      --check-window 5:10 --check-output out/crh380b_step_check.csv\n");
   sub->callback([cli, window, tolerance, check_output] {
-    for (const auto& [option, name] : {std::pair{window, "--check-window"},
-                                       std::pair{tolerance, "--check-tolerance-pct"},
-                                       std::pair{check_output, "--check-output"}})
+    for (const auto& [option, name] :
+         {std::pair{window, "--check-window"}, std::pair{tolerance, "--check-tolerance-pct"},
+          std::pair{check_output, "--check-output"}})
       if (option->count() > 0 && cli->check_option_given.empty()) cli->check_option_given = name;
     run_simulate(*cli);
   });

@@ -143,7 +143,8 @@ TEST_F(SimulateCliTest, CheckStepPrintsAVerdictAndExitsByIt) {
   const auto r = run_railval(fmt::format("simulate '{}' -o '{}' --check-step --check-output '{}'",
                                          case_file.string(), out.string(), check.string()));
   std::smatch verdict;
-  ASSERT_TRUE(std::regex_search(r.output, verdict, std::regex("step check: ([^\n]*)\n"))) << r.output;
+  ASSERT_TRUE(std::regex_search(r.output, verdict, std::regex("step check: ([^\n]*)\n")))
+      << r.output;
   fmt::print("[figure] reference vehicle, class 6, 80 km/h, 0-1 s: {}\n", verdict[1].str());
   const bool converged = verdict[1].str().starts_with("converged within ");
   EXPECT_EQ(r.exit_code, converged ? 0 : 1) << r.output;
@@ -170,9 +171,9 @@ TEST_F(SimulateCliTest, CheckStepPrintsAVerdictAndExitsByIt) {
   // per cent: the runs differ at least in rounding) fails the check: exit
   // 1, the record still written, the h/4 column filled.
   std::filesystem::remove(out);
-  const auto strict = run_railval(
-      fmt::format("simulate '{}' -o '{}' --check-step --check-tolerance-pct 1e-6 --check-output '{}'",
-                  case_file.string(), out.string(), check.string()));
+  const auto strict = run_railval(fmt::format(
+      "simulate '{}' -o '{}' --check-step --check-tolerance-pct 1e-6 --check-output '{}'",
+      case_file.string(), out.string(), check.string()));
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
   EXPECT_NE(strict.output.find("step check failed: "), std::string::npos) << strict.output;
   EXPECT_NE(strict.output.find("check at 2.5e-05 s: started"), std::string::npos) << strict.output;
@@ -192,8 +193,8 @@ TEST_F(SimulateCliTest, CheckOptionsAreRefusedNamingTheOption) {
     return run_railval(
         fmt::format("simulate '{}' -o '{}' {}", case_file.string(), out.string(), extra));
   };
-  for (const char* bad : {"--check-step --check-window 0.5:2",   // beyond the 1 s run
-                          "--check-step --check-window -1:0.5",  // before its start
+  for (const char* bad : {"--check-step --check-window 0.5:2",    // beyond the 1 s run
+                          "--check-step --check-window -1:0.5",   // before its start
                           "--check-step --check-window 0.8:0.2",  // empty
                           "--check-step --check-window 0.2",      // not T0:T1
                           "--check-window 0:0.5"}) {              // without --check-step

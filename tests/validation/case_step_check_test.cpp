@@ -113,8 +113,7 @@ WindowFigures figures(const std::vector<assessment::VehicleSummaryRow>& rows) {
 TEST(CaseStepCheck, IdenticalFiguresAreConvergedWithinZero) {
   const std::vector<assessment::VehicleSummaryRow> rows = {
       summary_row(0, "derailment_coefficient", 0.652),
-      summary_row(0, "wheel_load_reduction_rate", 0.31),
-      summary_row(0, "axle_lateral_force", 41.5),
+      summary_row(0, "wheel_load_reduction_rate", 0.31), summary_row(0, "axle_lateral_force", 41.5),
       summary_row(0, "sperling_lateral", std::nan(""))};  // NaN: not compared
   const CaseStepCheck c = judge_step_figures(1e-4, {0.5, 2.0}, 0.05, rows, figures(rows), nullptr);
   fmt::print("[figure] identical figures: {}\n", c.verdict);
@@ -140,9 +139,12 @@ TEST(CaseStepCheck, FloorsKeepNearZeroIndicesFromBlowingUp) {
   // not exact in binary: a few ulps of 0.1).
   EXPECT_NEAR(relative_change(0.5, 0.55, 0.05), 0.1, 1e-15);
 
-  const std::vector<assessment::VehicleSummaryRow> at_step = {summary_row(0, "derailment_coefficient", 0.001)};
-  const std::vector<assessment::VehicleSummaryRow> at_half = {summary_row(0, "derailment_coefficient", 0.002)};
-  const CaseStepCheck c = judge_step_figures(1e-4, {0, 1}, 0.05, at_step, figures(at_half), nullptr);
+  const std::vector<assessment::VehicleSummaryRow> at_step = {
+      summary_row(0, "derailment_coefficient", 0.001)};
+  const std::vector<assessment::VehicleSummaryRow> at_half = {
+      summary_row(0, "derailment_coefficient", 0.002)};
+  const CaseStepCheck c =
+      judge_step_figures(1e-4, {0, 1}, 0.05, at_step, figures(at_half), nullptr);
   EXPECT_TRUE(c.converged) << c.verdict;
   EXPECT_DOUBLE_EQ(c.largest_change, 0.02);
   EXPECT_NE(c.verdict.find("largest: V0 W1.L derailment_coefficient 0.001 -> 0.002"),
@@ -151,10 +153,14 @@ TEST(CaseStepCheck, FloorsKeepNearZeroIndicesFromBlowingUp) {
 }
 
 TEST(CaseStepCheck, VerdictsWhenHalfTheStepDiffers) {
-  const std::vector<assessment::VehicleSummaryRow> h = {summary_row(1, "derailment_coefficient", 0.60)};
-  const std::vector<assessment::VehicleSummaryRow> h2 = {summary_row(1, "derailment_coefficient", 0.70)};
-  const std::vector<assessment::VehicleSummaryRow> near = {summary_row(1, "derailment_coefficient", 0.71)};
-  const std::vector<assessment::VehicleSummaryRow> far = {summary_row(1, "derailment_coefficient", 0.80)};
+  const std::vector<assessment::VehicleSummaryRow> h = {
+      summary_row(1, "derailment_coefficient", 0.60)};
+  const std::vector<assessment::VehicleSummaryRow> h2 = {
+      summary_row(1, "derailment_coefficient", 0.70)};
+  const std::vector<assessment::VehicleSummaryRow> near = {
+      summary_row(1, "derailment_coefficient", 0.71)};
+  const std::vector<assessment::VehicleSummaryRow> far = {
+      summary_row(1, "derailment_coefficient", 0.80)};
   const WindowFigures half = figures(h2);
   // 0.6 -> 0.7 is 16.7 %; 0.7 -> 0.71 1.4 %: use h/2.
   const WindowFigures q1 = figures(near);
@@ -174,7 +180,8 @@ TEST(CaseStepCheck, VerdictsWhenHalfTheStepDiffers) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "position,vehicle,index,unit,value_at_step,value_at_half_step,value_at_quarter_step,"
             "change_pct,change_pct_half_to_quarter");
-  EXPECT_NE(csv.find("\n1,CRH380B,derailment_coefficient,-,0.6,0.7,0.8,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1,CRH380B,derailment_coefficient,-,0.6,0.7,0.8,"), std::string::npos)
+      << csv;
 }
 
 // The CRH380B on FRA class 5 at 140 km/h (datasets/cases/crh380b_class5_straight.toml), 3 s.
@@ -199,7 +206,8 @@ TEST(CaseStepCheck, MainRunWindowEqualsARunOfTheWindowAndAVerdictIsGiven) {
   const simulation::SimulationCase c = simulation::read_simulation_case(
       toml::parse(kCase), fs::path(::testing::TempDir()) / "step_check.toml", vehicles);
   simulation::vehicle::ContactTableCache cache;
-  const simulation::PreparedCase prepared = simulation::prepare_case(c, {vehicles, couplers, 1, {}}, cache);
+  const simulation::PreparedCase prepared =
+      simulation::prepare_case(c, {vehicles, couplers, 1, {}}, cache);
   const StepWindow window{0.5, 2.0};
 
   // The main run (3 s) into a record and, through the tee, the window's assessment.
@@ -220,7 +228,8 @@ TEST(CaseStepCheck, MainRunWindowEqualsARunOfTheWindowAndAVerdictIsGiven) {
   ASSERT_GE(from_main.rows.size(), 3u);  // Q/P, ΔP/P̄, H at least (Sperling left out: 1.5 s < 18 s)
   for (std::size_t k = 0; k < from_main.rows.size(); ++k) {
     EXPECT_EQ(from_main.rows[k].index, alone.figures.rows[k].index);
-    EXPECT_EQ(std::memcmp(&from_main.rows[k].value, &alone.figures.rows[k].value, sizeof(double)), 0)
+    EXPECT_EQ(std::memcmp(&from_main.rows[k].value, &alone.figures.rows[k].value, sizeof(double)),
+              0)
         << from_main.rows[k].index << ": " << from_main.rows[k].value << " against "
         << alone.figures.rows[k].value;
     EXPECT_EQ(from_main.items[k], alone.figures.items[k]);
@@ -246,9 +255,9 @@ TEST(CaseStepCheck, MainRunWindowEqualsARunOfTheWindowAndAVerdictIsGiven) {
   // The cost in steps: 2 T1/D of the main run's when converged, 6 T1/D when not.
   EXPECT_EQ(check.steps, (check.quarter_step_run ? 6 : 2) * main.steps * 2 / 3);
   for (const IndexChange& r : check.rows)
-    fmt::print("[figure]   V{} {} {}: {:.6g} -> {:.6g} -> {:.6g} ({:.3g} %, {:.3g} %)\n", r.position,
-               r.item, r.index, r.at_step, r.at_half_step, r.at_quarter_step, 100 * r.change,
-               100 * r.change_half_to_quarter);
+    fmt::print("[figure]   V{} {} {}: {:.6g} -> {:.6g} -> {:.6g} ({:.3g} %, {:.3g} %)\n",
+               r.position, r.item, r.index, r.at_step, r.at_half_step, r.at_quarter_step,
+               100 * r.change, 100 * r.change_half_to_quarter);
 
   EXPECT_THROW(check_case_step(prepared, {2.0, 3.5}, 0.05), std::invalid_argument);  // beyond D
   EXPECT_THROW(check_case_step(prepared, {1.0, 1.0}, 0.05), std::invalid_argument);  // empty

@@ -23,7 +23,9 @@ constexpr double kSmallestStep = 1e-7;
 // A row computed as k / rate may sit a rounding off a bound written in
 // decimal: a millionth of the output interval decides (rows are a whole
 // output interval apart).
-double window_slack(const simulation::PreparedCase& p) { return 1e-6 * p.options().output_interval; }
+double window_slack(const simulation::PreparedCase& p) {
+  return 1e-6 * p.options().output_interval;
+}
 
 // The record's columns the window's assessment reads: every one, except the
 // carbody accelerations when the window holds fewer rows than one Sperling
@@ -45,7 +47,8 @@ std::vector<std::size_t> assessed_columns(const simulation::PreparedCase& p, con
 
 std::string run_failure(const train::TrainRunSummary& s) {
   if (s.divergence) return s.divergence->message();
-  if (s.unsettled) return fmt::format("vehicle {}: {}", *s.unsettled, s.equilibria[*s.unsettled].brief());
+  if (s.unsettled)
+    return fmt::format("vehicle {}: {}", *s.unsettled, s.equilibria[*s.unsettled].brief());
   return {};
 }
 
@@ -75,9 +78,9 @@ std::string row_name(const IndexChange& r) {
                         : fmt::format("V{} {} {}", r.position, r.item, r.index);
 }
 
-const assessment::VehicleSummaryRow* find_row(const std::vector<assessment::VehicleSummaryRow>& rows,
-                                              int position, const std::string& index,
-                                              std::size_t* at = nullptr) {
+const assessment::VehicleSummaryRow* find_row(
+    const std::vector<assessment::VehicleSummaryRow>& rows, int position, const std::string& index,
+    std::size_t* at = nullptr) {
   for (std::size_t k = 0; k < rows.size(); ++k)
     if (rows[k].position == position && rows[k].index == index) {
       if (at) *at = k;
@@ -109,8 +112,9 @@ std::string step_check_refusal(const simulation::PreparedCase& p, const StepWind
   const train::TrainRunOptions& o = p.options();
   if (!(std::isfinite(w.begin_s) && std::isfinite(w.end_s) && w.begin_s >= 0 &&
         w.end_s <= o.duration + window_slack(p) && w.begin_s < w.end_s))
-    return fmt::format("expected a window within the run [0, {:g}] s with begin < end, got {:g}:{:g}",
-                       o.duration, w.begin_s, w.end_s);
+    return fmt::format(
+        "expected a window within the run [0, {:g}] s with begin < end, got {:g}:{:g}", o.duration,
+        w.begin_s, w.end_s);
   if (w.end_s - w.begin_s < o.output_interval * (1 - 1e-6))
     return fmt::format("expected a window of at least one output interval ({:g} s), got {:g} s",
                        o.output_interval, w.end_s - w.begin_s);
@@ -119,8 +123,7 @@ std::string step_check_refusal(const simulation::PreparedCase& p, const StepWind
     return fmt::format("the output interval {:g} s is not a whole number of steps of {:g} s",
                        o.output_interval, o.step);
   if (o.step / 2 < kSmallestStep)
-    return fmt::format("h/2 = {:g} s is below the smallest step {:g} s", o.step / 2,
-                       kSmallestStep);
+    return fmt::format("h/2 = {:g} s is below the smallest step {:g} s", o.step / 2, kSmallestStep);
   return {};
 }
 
@@ -192,7 +195,7 @@ std::optional<double> change_floor(const std::string& index) {
     return 0.05;
   if (index == "axle_lateral_force" || index == "wheel_lateral_force_kN" ||
       index == "wheel_vertical_force_kN")
-    return 1.0;  // kN
+    return 1.0;                                                             // kN
   if (index == "wheel_lift" || index == "derailment_impulse") return 0.01;  // s
   return std::nullopt;
 }
@@ -220,8 +223,9 @@ CaseStepCheck judge_step_figures(double step, const StepWindow& window, double t
   c.quarter_step_run = at_quarter != nullptr;
   // Every (position, index) of either run: at h's order, then those only at h/2.
   const auto add = [&](const assessment::VehicleSummaryRow& s) {
-    if (std::any_of(c.rows.begin(), c.rows.end(),
-                    [&](const IndexChange& r) { return r.position == s.position && r.index == s.index; }))
+    if (std::any_of(c.rows.begin(), c.rows.end(), [&](const IndexChange& r) {
+          return r.position == s.position && r.index == s.index;
+        }))
       return;
     IndexChange r;
     r.position = s.position;
@@ -239,7 +243,8 @@ CaseStepCheck judge_step_figures(double step, const StepWindow& window, double t
         r.at_quarter_step = q->value;
     if (const auto floor = change_floor(s.index)) {
       r.change = relative_change(r.at_step, r.at_half_step, *floor);
-      if (at_quarter) r.change_half_to_quarter = relative_change(r.at_half_step, r.at_quarter_step, *floor);
+      if (at_quarter)
+        r.change_half_to_quarter = relative_change(r.at_half_step, r.at_quarter_step, *floor);
     }
     c.rows.push_back(std::move(r));
   };
@@ -263,10 +268,9 @@ CaseStepCheck judge_step_figures(double step, const StepWindow& window, double t
                             row_name(big), values_text({big.at_step, big.at_half_step}));
     return c;
   }
-  const std::string first =
-      fmt::format("{} % from {} to {} (largest: {} {})", percent_text(c.largest_change),
-                  step_text(step), step_text(h2), row_name(big),
-                  values_text({big.at_step, big.at_half_step}));
+  const std::string first = fmt::format(
+      "{} % from {} to {} (largest: {} {})", percent_text(c.largest_change), step_text(step),
+      step_text(h2), row_name(big), values_text({big.at_step, big.at_half_step}));
   if (!at_quarter) {
     c.verdict = fmt::format("not converged at {}: {} over {}; h/4 = {} is below the smallest step",
                             step_text(h2), first, over, step_text(h4));
@@ -298,7 +302,8 @@ CaseStepCheck check_case_step(const simulation::PreparedCase& p, const StepWindo
                               double tolerance,
                               const std::vector<assessment::VehicleSummaryRow>* at_step,
                               const StepCheckProgress& progress) {
-  if (const std::string e = step_check_refusal(p, window); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = step_check_refusal(p, window); !e.empty())
+    throw std::invalid_argument(e);
   if (!(tolerance > 0 && std::isfinite(tolerance)))
     throw std::invalid_argument(fmt::format("expected a tolerance > 0, got {:g}", tolerance));
   const double h = p.options().step;
@@ -346,7 +351,9 @@ std::string step_check_csv(const CaseStepCheck& check) {
   std::string out =
       "position,vehicle,index,unit,value_at_step,value_at_half_step,value_at_quarter_step,"
       "change_pct,change_pct_half_to_quarter\n";
-  const auto number = [](double v) { return std::isnan(v) ? std::string() : acquisition::format_double(v); };
+  const auto number = [](double v) {
+    return std::isnan(v) ? std::string() : acquisition::format_double(v);
+  };
   const auto vehicle = [](const std::string& name) {
     if (name.find_first_of(",\"\n") == std::string::npos) return name;
     std::string q = "\"";
@@ -354,8 +361,8 @@ std::string step_check_csv(const CaseStepCheck& check) {
     return q + "\"";
   };
   for (const IndexChange& r : check.rows)
-    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.position, vehicle(r.vehicle), r.index, r.unit,
-                       number(r.at_step), number(r.at_half_step), number(r.at_quarter_step),
+    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.position, vehicle(r.vehicle), r.index,
+                       r.unit, number(r.at_step), number(r.at_half_step), number(r.at_quarter_step),
                        number(100 * r.change), number(100 * r.change_half_to_quarter));
   return out;
 }

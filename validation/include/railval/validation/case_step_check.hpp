@@ -87,7 +87,7 @@ class WindowAssessment {
 // `integrator` (its other options kept: output interval, substeps, ...),
 // assessed over the window.
 struct StepRun {
-  double step = 0;  // s
+  double step = 0;        // s
   WindowFigures figures;  // empty when the run did not end ok
   simulation::train::TrainRunSummary summary;
 };
@@ -110,11 +110,11 @@ struct IndexChange {
   std::string vehicle;  // type name
   std::string index;
   std::string unit;
-  std::string item;     // where the largest value lies in the h/2 run ("W1.L")
+  std::string item;  // where the largest value lies in the h/2 run ("W1.L")
   double at_step = std::numeric_limits<double>::quiet_NaN();
   double at_half_step = std::numeric_limits<double>::quiet_NaN();
   double at_quarter_step = std::numeric_limits<double>::quiet_NaN();
-  double change = std::numeric_limits<double>::quiet_NaN();                // h -> h/2
+  double change = std::numeric_limits<double>::quiet_NaN();                  // h -> h/2
   double change_half_to_quarter = std::numeric_limits<double>::quiet_NaN();  // h/2 -> h/4
 };
 
@@ -129,7 +129,7 @@ struct CaseStepCheck {
   bool quarter_step_run = false;
   double largest_change_half_to_quarter = std::numeric_limits<double>::quiet_NaN();
   std::optional<std::size_t> largest_half_to_quarter;
-  bool converged = false;  // largest_change <= tolerance
+  bool converged = false;                  // largest_change <= tolerance
   std::optional<double> recommended_step;  // s: h/2 when h/2 -> h/4 is within tolerance
   std::optional<std::string> divergence;   // a check run that diverged: which step, where
   std::string verdict;

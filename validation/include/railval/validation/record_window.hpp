@@ -31,7 +31,7 @@ class WindowWriter final : public acquisition::RecordWriter {
   WindowWriter(double begin_s, double end_s, acquisition::RecordWriter& next,
                std::vector<std::size_t> columns = {}, double slack_s = 0.0);
   void write(const acquisition::Block& block) override;
-  void commit() override;  // commits `next`
+  void commit() override;                     // commits `next`
   std::size_t rows() const { return rows_; }  // passed on so far
 
  private:
