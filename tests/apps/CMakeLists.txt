@@ -4,7 +4,7 @@ railval_add_test(apps_tests SOURCES cli_test.cpp cli_ranges_test.cpp
   contact_creep_cli_test.cpp contact_conicity_cli_test.cpp contact_delta_r_cli_test.cpp
   simulate_cli_test.cpp interrupt_cli_test.cpp protected_inputs_cli_test.cpp output_paths_cli_test.cpp simulate_train_cli_test.cpp critical_speed_cli_test.cpp assess_train_cli_test.cpp
   DEPS railval_cli_support railval::simulation fmt::fmt
-  LONG "*LimitCycleCriticalSpeed*:*DisturbanceCriticalSpeed*:*Long:*ProfilesModeEqualsItsDeltaRThroughTheCsv:*ShortRunIsAssessedLikeAFieldRecord:*MissingFoldersAreCreatedByEveryCommand")
+  LONG "*LimitCycleCriticalSpeed*:*DisturbanceCriticalSpeed*:*Long:*ProfilesModeEqualsItsDeltaRThroughTheCsv:*ShortRunIsAssessedLikeAFieldRecord:*MissingFoldersAreCreatedByEveryCommand:*CheckStepPrintsAVerdictAndExitsByIt")
 add_dependencies(apps_tests railval)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(apps_tests PRIVATE nlohmann_json::nlohmann_json)

@@ -16,7 +16,10 @@ railval_add_test(validation_tests
     signal_metrics_test.cpp
     spectrum_test.cpp
     task_executor_test.cpp
-  DEPS railval::validation)
+  DEPS railval::validation
+  # The step check on a real case simulates ~17 s-equivalents of a car at
+  # 1e-4 s (3 s release, minutes under the sanitizers).
+  LONG "CaseStepCheck.MainRunWindowEqualsARunOfTheWindowAndAVerdictIsGiven")
 target_compile_definitions(validation_tests PRIVATE RAILVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The executor across processes: a probe program that the MPI suite runs
