@@ -163,10 +163,31 @@ TEST_F(CriticalSpeedCliTest, CheckStepAndStartSayWhetherTheResultHoldsLong) {
   EXPECT_NE(r.output.find("216.0 km/h dead"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("start check: "), std::string::npos) << r.output;
   EXPECT_EQ(r.exit_code, step_ok && start_ok ? 0 : 1) << r.output;
-  if (!start_ok)
+  if (!start_ok) {
     EXPECT_NE(r.output.find("critical speed not established: the result depends on the start"),
               std::string::npos)
         << r.output;
+  }
+}
+
+// From 5 mm at 504 km/h (140 m/s) at 1e-4 s the search stays on a smaller
+// ~3 mm cycle that dies below 324 km/h, while from 2.5 mm it lands on the
+// 7 mm flange-contact cycle down to 223.2 km/h (the study's figure at every
+// converged step): --check-start reports both and the command exits 1
+// rather than giving one number. The step check alone cannot see it (both
+// steps, from the same entry state, agree on the smaller cycle).
+TEST_F(CriticalSpeedCliTest, CheckStartReportsTwoAttractorsLong) {
+  const auto r = run_railval(
+      "critical-speed reference-vehicle-dytsi-table --speed-kmh 200:504 --kick-mm 5 "
+      "--step-s 1e-4 --check-start");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("start check: depends on the start (from a 5 mm kick at 504.0 km/h: "
+                          "324.0 km/h; from 2.5 mm: 223.2 km/h)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("critical speed not established: the result depends on the start"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST_F(CriticalSpeedCliTest, BadOptionsAndVehiclesExitTwoAndWriteNothing) {

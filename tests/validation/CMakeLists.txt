@@ -3,6 +3,7 @@ railval_add_test(validation_tests
   SOURCES
     campaign_test.cpp
     case_step_check_test.cpp
+    case_step_convergence_test.cpp
     compare_manifest_test.cpp
     comparison_test.cpp
     fit_solver_test.cpp
@@ -19,7 +20,10 @@ railval_add_test(validation_tests
   DEPS railval::validation
   # The step check on a real case simulates ~17 s-equivalents of a car at
   # 1e-4 s (3 s release, minutes under the sanitizers).
-  LONG "CaseStepCheck.MainRunWindowEqualsARunOfTheWindowAndAVerdictIsGiven")
+  # The step study of the peak indices: every step and RK4 over each
+  # library vehicle's curve entry (minutes); its default-step checks long.
+  EXTENDED "*CaseStepStudy.*"
+  LONG "CaseStepCheck.MainRunWindowEqualsARunOfTheWindowAndAVerdictIsGiven:*CaseStepAtDefault.*")
 target_compile_definitions(validation_tests PRIVATE RAILVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The executor across processes: a probe program that the MPI suite runs

@@ -25,14 +25,16 @@ double relative_change(double a, double b) {
 }
 
 // Verdicts equal at every decisive speed; the largest change of amplitude
-// and frequency where both runs are unstable.
-std::pair<bool, double> compare(const StepRun& a, const StepRun& b) {
+// and frequency where both runs are unstable (a limit cycle's; a
+// disturbance's growing transient over its last 100 m has no settled
+// amplitude or frequency to converge, so there only the verdicts count).
+std::pair<bool, double> compare(const StepRun& a, const StepRun& b, bool limit_cycle) {
   bool agree = a.speeds.size() == b.speeds.size();
   double change = 0.0;
   for (std::size_t i = 0; agree && i < a.speeds.size(); ++i) {
     const DecisiveSpeed &x = a.speeds[i], &y = b.speeds[i];
     agree = x.unstable == y.unstable;
-    if (agree && x.unstable)
+    if (agree && x.unstable && limit_cycle)
       change = std::max({change, relative_change(x.amplitude, y.amplitude),
                          relative_change(x.frequency_hz, y.frequency_hz)});
   }
@@ -85,7 +87,7 @@ SearchStepCheck judge_step_runs(const std::vector<StepRun>& runs, double toleran
   c.tolerance = tolerance;
   c.runs = runs;
   const double h = runs[0].step;
-  std::tie(c.verdicts_agree, c.change) = compare(runs[0], runs[1]);
+  std::tie(c.verdicts_agree, c.change) = compare(runs[0], runs[1], limit_cycle);
   c.converged = c.verdicts_agree && c.change <= tolerance;
   std::string all;
   for (const StepRun& r : runs) all += (all.empty() ? "" : "; ") + describe(r, alive, dead);
@@ -99,7 +101,7 @@ SearchStepCheck judge_step_runs(const std::vector<StepRun>& runs, double toleran
     c.verdict = fmt::format("not converged at {:g} s: {} between {:g} and {:g} s ({})", h, what,
                             h, h / 2, all);
   } else {
-    const auto [agree, change] = compare(runs[1], runs[2]);
+    const auto [agree, change] = compare(runs[1], runs[2], limit_cycle);
     if (agree && change <= tolerance) {
       c.recommended_step = h / 2;
       c.verdict = fmt::format(

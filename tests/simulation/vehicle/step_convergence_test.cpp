@@ -20,6 +20,7 @@
 #include <string>
 
 #include "railval/simulation/vehicle/model_library.hpp"
+#include "railval/simulation/vehicle/vehicle_stepping.hpp"
 
 namespace railval::simulation::vehicle {
 namespace {
@@ -185,7 +186,20 @@ TEST_P(StepConvergence, DefaultStepHoldsAtHalfTheStep) {
   EXPECT_TRUE(lc.converged) << lc.verdict;
   const DisturbanceOptions d = disturbance_options(kDefaultStep, Integrator::kZhai);
   const CriticalSpeedSummary dist = disturbance_critical_speed(v, d);
-  ASSERT_TRUE(dist.found) << dist.brief("disturbance");
+  if (!dist.found) {
+    // Stable at the top of the bracket (the study: at every step): so it
+    // stays at half the step.
+    ASSERT_EQ(dist.trace.size(), 1u) << "the bisection stops at a stable top";
+    DisturbanceOptions half = d;
+    half.step = kDefaultStep / 2;
+    const DisturbanceResponse top = disturbance_response(v, d.speed_max, half);
+    std::printf("[figure] %s: a 3 mm kick decays at 360 km/h at %g s (%.4f mm) and %g s (%.4f mm)\n",
+                v.name.c_str(), d.step, dist.trace[0].second * 1e3, half.step,
+                top.amplitude * 1e3);
+    EXPECT_FALSE(top.unstable(d));
+    EXPECT_LT(dist.trace[0].second, d.decayed_fraction * d.kick);
+    return;
+  }
   const SearchStepCheck dc = check_disturbance_step(v, d, dist, 0.05);
   std::printf("[figure] %s: %s\n[figure] %s: disturbance step check: %s\n", v.name.c_str(),
               dist.brief("disturbance").c_str(), v.name.c_str(), dc.verdict.c_str());
@@ -236,27 +250,37 @@ TEST(StepConvergenceIssueCase, TheJumpFrom120To70MetresPerSecondIsDecidedByTheSt
   }
 }
 
-// The same attractor, followed as the limit-cycle search follows it (down
-// from 432 km/h in 7.2 km/h steps of 6 s): the cycle at 70 m/s (252 km/h)
-// at every step the study calls converged, against RK4 at 2.5e-5 s, within
-// 5 % (the --check-step tolerance) in amplitude and frequency.
-TEST(StepConvergenceIssueCase, TheFollowedCycleAt70MetresPerSecondIsTheSameAtEveryConvergedStep) {
+// The same attractor, once reached, at every step: the cycle is followed
+// down from 432 km/h at 5e-5 s to 259.2 km/h (7.2 km/h steps of 6 s, as the
+// search does), and from that state on every step and RK4 at 2.5e-5 s
+// carry it on at 259.2 and 252 km/h (70 m/s; Zhai's history restarted).
+// The cycle at 70 m/s within 5 % (the --check-step tolerance) of RK4's in
+// amplitude and frequency at every step the study calls converged for this
+// vehicle (1e-4 to 2.5e-5 s; 2e-4 s loses the cycle in the study).
+TEST(StepConvergenceIssueCase, TheCycleAt70MetresPerSecondIsTheSameAtEveryConvergedStep) {
   const StudyVehicle sv{"reference_dytsi_table.toml", "ReferenceOnDytsiTable", 432.0, 5.0};
   const VehicleType& v = vehicle(sv);
+  CriticalSpeedOptions o = limit_cycle_options(sv, 5e-5, Integrator::kZhai);
+  o.speed_min = 259.2 * kKmh;
+  const CriticalSpeedSummary reached = nonlinear_critical_speed(v, o);
+  ASSERT_TRUE(reached.found && reached.speed == o.speed_min) << reached.brief("limit-cycle");
   const auto cycle = [&](double step, Integrator integrator) {
-    CriticalSpeedOptions o = limit_cycle_options(sv, step, integrator);
-    o.speed_min = 252 * kKmh;
-    const CriticalSpeedSummary s = nonlinear_critical_speed(v, o);
-    EXPECT_NEAR(s.trace.back().first, 70.0, 1e-9);
-    return s.cycles.back();
+    CriticalSpeedOptions c = o;
+    c.step = step;
+    c.integrator = integrator;
+    VehicleState state = *reached.critical_entry;
+    state.has_previous = false;
+    VehicleWorkspace ws(v);
+    limit_cycle_response(v, 259.2 * kKmh, c, state, ws);
+    return limit_cycle_response(v, 70.0, c, state, ws);
   };
   const CycleResponse ref = cycle(2.5e-5, Integrator::kRungeKutta4);
-  std::printf("[figure] followed cycle at 252 km/h, RK4 2.5e-5 s: %.3f mm, %.3f Hz\n",
+  std::printf("[figure] cycle at 252 km/h, RK4 2.5e-5 s: %.3f mm, %.3f Hz\n",
               ref.amplitude * 1e3, ref.frequency_hz);
   ASSERT_GT(ref.amplitude, 5e-3);
   for (const double step : {1e-4, 5e-5, 2.5e-5}) {
     const CycleResponse c = cycle(step, Integrator::kZhai);
-    std::printf("[figure] followed cycle at 252 km/h, Zhai %g s: %.3f mm, %.3f Hz\n", step,
+    std::printf("[figure] cycle at 252 km/h, Zhai %g s: %.3f mm, %.3f Hz\n", step,
                 c.amplitude * 1e3, c.frequency_hz);
     EXPECT_NEAR(c.amplitude, ref.amplitude, 0.05 * ref.amplitude) << step;
     EXPECT_NEAR(c.frequency_hz, ref.frequency_hz, 0.05 * ref.frequency_hz) << step;

@@ -10,8 +10,10 @@
 //    the kick. The answer holds when every decisive speed keeps its verdict
 //    (the cycle lives or dies; the kick decays or not), so the critical
 //    speed stays where the search put it (to one speed step, or to the
-//    bisection's tolerance), and the cycle's amplitude and frequency at the
-//    unstable decisive speeds move by no more than the tolerance.
+//    bisection's tolerance), and, for a limit cycle, the cycle's amplitude
+//    and frequency at the speeds where it lives move by no more than the
+//    tolerance (a disturbance's growing transient has no settled amplitude
+//    or frequency: its verdicts alone decide).
 //  - Start (limit cycle): the whole search again from half the kick at the
 //    same top speed. Two attractors (a large flange-contact cycle and a
 //    small one) can live at the same speed; which one a search follows
@@ -43,7 +45,8 @@ struct SearchStepCheck {
   std::vector<StepRun> runs;  // the search's step, half of it, a quarter (when run)
   double tolerance = 0.05;    // relative
   // Largest relative change between the search's step and its half, of the
-  // amplitude and frequency at the speeds unstable at both (0 when none).
+  // cycle's amplitude and frequency at the speeds where it lives at both
+  // (limit cycle; 0 for a disturbance search and when none).
   double change = 0.0;
   bool verdicts_agree = false;  // every decisive speed, step against half step
   bool converged = false;       // verdicts agree and change <= tolerance
