@@ -161,6 +161,7 @@ CycleResponse limit_cycle_response(const VehicleType& vehicle, double speed,
   r.simulated_seconds = state.time;
   state.time = 0.0;
   r.amplitude = r.diverged ? std::numeric_limits<double>::infinity() : 0.5 * (hi - lo);
+  r.passages = crossings;
   r.frequency_hz = crossings > 1 ? (crossings - 1) / (last_crossing - first_crossing)
                                  : std::numeric_limits<double>::quiet_NaN();
   return r;
@@ -190,7 +191,7 @@ CriticalSpeedSummary nonlinear_critical_speed(const VehicleType& vehicle,
     s.cycles.push_back(r);
     if (o.on_speed) o.on_speed(v, r.amplitude);
     // Flange climbing at this speed: the cycle does not exist as such.
-    if (r.diverged || r.amplitude < o.alive_amplitude) break;  // or the cycle died
+    if (!r.alive(o.alive_amplitude)) break;  // the cycle died (or left its table)
     if (i == 0 && r.amplitude < 0.9 * r.before) {  // still the kick's decay
       s.decaying_at_top = true;
       break;

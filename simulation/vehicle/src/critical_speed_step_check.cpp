@@ -152,7 +152,7 @@ SearchStepCheck check_limit_cycle_step(const VehicleType& vehicle, const Critica
                           simulated += r.simulated_seconds;
                           d.amplitude = r.amplitude;
                           d.frequency_hz = r.frequency_hz;
-                          d.unstable = !r.diverged && r.amplitude >= o.alive_amplitude;
+                          d.unstable = r.alive(o.alive_amplitude);
                           alive = d.unstable;
                         }
                         run.speeds.push_back(d);

@@ -44,7 +44,8 @@ struct CriticalSpeedOptions {
   // m, half peak-to-peak of W1's y over the last second above which the
   // cycle counts as hunting. 1 mm: S1002 on UIC60 at 1:40 has a contact
   // jump at +-0.25 mm, across which the wheelsets chatter with ~0.3 mm at
-  // any speed (docs/validation.md); that is not hunting.
+  // any speed (docs/validation.md); that is not hunting. The cycle must
+  // also come back (CycleResponse::alive).
   double alive_amplitude = 1e-3;
   double step = 1e-4;  // s
   Integrator integrator = Integrator::kZhai;  // RK4: the reference of the step study
@@ -58,8 +59,15 @@ struct CycleResponse {
   double amplitude = 0.0;  // m, half range of W1's y over the last second
   double before = 0.0;     // m, the same over the second before (decay test at the top)
   double frequency_hz = 0.0;  // upward passages through the mid-range band; NaN: < 2 of them
+  int passages = 0;           // those passages in the last second
   bool diverged = false;      // left its contact table
   double simulated_seconds = 0.0;
+  // A living cycle: at least alive_amplitude, and it comes back: one upward
+  // passage through its band in the last second at least (a drift of W1
+  // over a millimetre, with no oscillation, is not a cycle).
+  bool alive(double alive_amplitude) const {
+    return !diverged && amplitude >= alive_amplitude && passages >= 1;
+  }
 };
 struct CriticalSpeedSummary {
   bool found = false;
