@@ -32,7 +32,7 @@ railval_add_test(simulation_vehicle_tests
   # The step study: every step and RK4, minutes per vehicle; its checks at
   # the default step (a search each, ~10-30 s) are long.
   EXTENDED "*StepConvergence.Study*"
-  LONG "*StepConvergence.DefaultStep*:StepConvergenceIssueCase.*:*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel:*SteadyCurvingAt90KmhOnSeed001sCurve/*:*ShortDisturbanceRunDecays/Loaded:Car/ZhaiStepTest.ZhaiAgreesWithRungeKutta/1:CriticalSpeedTest.HuntingCycleFollowedDownInSpeed:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/1:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/2")
+  LONG "*StepConvergenceAtDefault.*:StepConvergenceIssueCase.*:*DisturbanceCriticalSpeed*:*LimitCycleCriticalSpeed*:Library/ZhaiStepTest*:Locomotive/ZhaiStepTest*:RegularisedWagon/ZhaiStepTest*:CriticalSpeedTest.OnTheDytsiTable*:KinematicOscillationTest.RigidBogieFollowsKlingel:*SteadyCurvingAt90KmhOnSeed001sCurve/*:*ShortDisturbanceRunDecays/Loaded:Car/ZhaiStepTest.ZhaiAgreesWithRungeKutta/1:CriticalSpeedTest.HuntingCycleFollowedDownInSpeed:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/1:CantDeficiency/SteadyCurvingTest.LateralWheelForcesBalanceTheCentrifugalForce/2")
 target_include_directories(simulation_vehicle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle)
 target_compile_definitions(simulation_vehicle_tests PRIVATE
   RAILVAL_PROFILES_DIR="${PROJECT_SOURCE_DIR}/datasets/profiles"

@@ -190,12 +190,15 @@ CriticalSpeedSummary nonlinear_critical_speed(const VehicleType& vehicle,
     s.trace.emplace_back(v, r.amplitude);
     s.cycles.push_back(r);
     if (o.on_speed) o.on_speed(v, r.amplitude);
-    // Flange climbing at this speed: the cycle does not exist as such.
-    if (!r.alive(o.alive_amplitude)) break;  // the cycle died (or left its table)
-    if (i == 0 && r.amplitude < 0.9 * r.before) {  // still the kick's decay
+    // At the top, a kick still decaying over 1 mm establishes nothing (say
+    // so: a longer run or a larger kick); below, the cycle died (or left
+    // its table: flange climbing, where the cycle does not exist as such).
+    if (i == 0 && !r.diverged && r.amplitude >= o.alive_amplitude &&
+        r.amplitude < 0.9 * r.before) {
       s.decaying_at_top = true;
       break;
     }
+    if (!r.alive(o.alive_amplitude)) break;
     s.found = true;
     s.speed = v;
     s.frequency_hz = r.frequency_hz;

@@ -95,8 +95,12 @@ SearchStepCheck judge_step_runs(const std::vector<StepRun>& runs, double toleran
                                ? fmt::format("the cycle moves by {:.2g} %", c.change * 100)
                                : std::string("a decisive speed changes its verdict");
   if (c.converged) {
-    c.verdict = fmt::format("converged within {:.2g} % ({:g} s against {:g} s; {})",
-                            c.change * 100, h, h / 2, all);
+    c.verdict = limit_cycle
+                    ? fmt::format("converged within {:.2g} % ({:g} s against {:g} s; {})",
+                                  c.change * 100, h, h / 2, all)
+                    : fmt::format("converged: every decisive speed keeps its verdict ({:g} s "
+                                  "against {:g} s; {})",
+                                  h, h / 2, all);
   } else if (runs.size() == 2) {
     c.verdict = fmt::format("not converged at {:g} s: {} between {:g} and {:g} s ({})", h, what,
                             h, h / 2, all);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "railval/simulation/vehicle/critical_speed.hpp"
+#include "railval/simulation/vehicle/critical_speed_step_check.hpp"
 #include "railval/simulation/vehicle/model_library.hpp"
 #include "railval/simulation/vehicle/static_equilibrium.hpp"
 #include "railval/simulation/vehicle/static_preload.hpp"
@@ -226,6 +227,12 @@ TEST_P(FreightWagonTest, DisturbanceCriticalSpeed) {
               0.95 * s.speed * 3.6, below.amplitude * 1e3);
   EXPECT_LT(below.amplitude, o.decayed_fraction * o.kick);
   EXPECT_TRUE(at.diverged || at.amplitude >= o.decayed_fraction * o.kick);
+  // The search is `railval critical-speed --method disturbance`'s default:
+  // its decisive speeds keep their verdicts at half the step
+  // (step_convergence_test.cpp has the other library vehicles).
+  const SearchStepCheck check = check_disturbance_step(v, o, s, 0.05);
+  std::printf("[figure] %s: disturbance step check: %s\n", v.name.c_str(), check.verdict.c_str());
+  EXPECT_TRUE(check.converged) << check.verdict;
   if (!at.diverged) {
     EXPECT_GT(at.frequency_hz, 1.0);
     EXPECT_LT(at.frequency_hz, 5.0);
@@ -264,6 +271,11 @@ TEST_P(FreightWagonTest, LimitCycleCriticalSpeed) {
   EXPECT_LT(dead.second, o.alive_amplitude);
   EXPECT_GT(s.frequency_hz, 1.0);
   EXPECT_LT(s.frequency_hz, 5.0);
+  // `railval critical-speed`'s default search: at half the step its two
+  // decisive speeds keep their verdicts and the cycle moves by < 5 %.
+  const SearchStepCheck check = check_limit_cycle_step(v, o, s, 0.05);
+  std::printf("[figure] %s: limit-cycle step check: %s\n", v.name.c_str(), check.verdict.c_str());
+  EXPECT_TRUE(check.converged) << check.verdict;
 }
 
 // A short disturbance run (also run under ASan, which leaves out the

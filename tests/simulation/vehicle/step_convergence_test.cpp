@@ -111,9 +111,15 @@ TEST(StepVerdict, ConvergedUseHalfOrNotConverged) {
   EXPECT_FALSE(c.recommended_step.has_value());
   EXPECT_EQ(c.verdict.rfind("not converged down to 2.5e-05 s", 0), 0u) << c.verdict;
   EXPECT_THROW(judge_step_runs({run(1e-4, true, 7.0)}, 0.05, true), std::invalid_argument);
+  // A disturbance search: its verdicts alone decide (the 14 % is reported).
+  c = judge_step_runs({run(1e-4, true, 7.0), run(5e-5, true, 8.0)}, 0.05, false);
+  EXPECT_TRUE(c.converged);
+  EXPECT_EQ(c.verdict.rfind("converged: every decisive speed keeps its verdict", 0), 0u)
+      << c.verdict;
 }
 
 class StepConvergence : public ::testing::TestWithParam<StudyVehicle> {};
+class StepConvergenceAtDefault : public ::testing::TestWithParam<StudyVehicle> {};
 
 TEST_P(StepConvergence, StudyAgainstRungeKutta) {
   const VehicleType& v = vehicle(GetParam());
@@ -175,7 +181,7 @@ TEST_P(StepConvergence, StudyAgainstRungeKutta) {
 // At the default step the search's result holds at half the step: its
 // decisive speeds keep their verdicts and the cycle there moves by less
 // than the --check-step tolerance of 5 %.
-TEST_P(StepConvergence, DefaultStepHoldsAtHalfTheStep) {
+TEST_P(StepConvergenceAtDefault, HalfTheStepKeepsTheResult) {
   const VehicleType& v = vehicle(GetParam());
   const CriticalSpeedOptions lo = limit_cycle_options(GetParam(), kDefaultStep, Integrator::kZhai);
   const CriticalSpeedSummary limit = nonlinear_critical_speed(v, lo);
@@ -299,6 +305,12 @@ const StudyVehicle kVehicles[] = {// Its ~1 mm wheelset cycle from the start val
                                   {"c70_loaded.toml", "C70Loaded"},
                                   {"c70_empty.toml", "C70Empty"}};
 INSTANTIATE_TEST_SUITE_P(Library, StepConvergence, ::testing::ValuesIn(kVehicles),
+                         [](const auto& info) { return std::string(info.param.name); });
+// The wagons' default searches are checked in freight_wagon_test.cpp (the
+// same searches, run there already), the DYTSI-table vehicle's through the
+// command (CriticalSpeedCliTest.CheckStepAndStartSayWhetherTheResultHoldsLong).
+INSTANTIATE_TEST_SUITE_P(Library, StepConvergenceAtDefault,
+                         ::testing::Values(kVehicles[0], kVehicles[2], kVehicles[3]),
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
