@@ -12,6 +12,7 @@
 //    at half the step (critical_speed_step_check.hpp) must agree.
 #include "railval/simulation/vehicle/critical_speed_step_check.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -147,16 +148,17 @@ TEST_P(StepConvergence, StudyAgainstRungeKutta) {
   for (std::size_t i = 0; i < figures.size(); ++i) {
     const StepFigures& f = figures[i];
     const CycleResponse c = cycle_at(f.limit, test_speed);
+    const auto speed = [](const CriticalSpeedSummary& r, const char* otherwise) {
+      return r.found ? fmt::format("{:.1f} km/h ({:.2f} Hz)", r.speed * 3.6, r.frequency_hz)
+                     : std::string(otherwise);
+    };
     std::printf(
-        "[figure] %s | %s | limit cycle %s km/h (%.2f Hz) | cycle at %.1f km/h: %.2f mm, %.2f Hz "
-        "| disturbance %s km/h (%.2f Hz) | %.0f + %.0f s simulated, %.1f + %.1f s wall\n",
-        v.name.c_str(), columns[i].label,
-        f.limit.found ? std::to_string(f.limit.speed * 3.6).substr(0, 5).c_str() : "none",
-        f.limit.frequency_hz, test_speed * 3.6, c.amplitude * 1e3, c.frequency_hz,
-        f.disturbance.found ? std::to_string(f.disturbance.speed * 3.6).substr(0, 5).c_str()
-                            : "none",
-        f.disturbance.frequency_hz, f.limit.simulated_seconds, f.disturbance.simulated_seconds,
-        f.limit.wall_seconds, f.disturbance.wall_seconds);
+        "[figure] %s | %s | limit cycle %s | cycle at %.1f km/h: %.2f mm, %.2f Hz "
+        "| disturbance %s | %.0f + %.0f s simulated, %.1f + %.1f s wall\n",
+        v.name.c_str(), columns[i].label, speed(f.limit, "none found").c_str(), test_speed * 3.6,
+        c.amplitude * 1e3, c.frequency_hz, speed(f.disturbance, "stable at the top").c_str(),
+        f.limit.simulated_seconds, f.disturbance.simulated_seconds, f.limit.wall_seconds,
+        f.disturbance.wall_seconds);
   }
   // At the default step: the limit-cycle critical speed within one speed
   // step of RK4's (the search's resolution), the cycle's amplitude and
