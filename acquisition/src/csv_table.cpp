@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "railval/acquisition/line_input.hpp"
 #include "railval/acquisition/input_error.hpp"
+#include "railval/acquisition/line_input.hpp"
 #include "railval/acquisition/number_format.hpp"
 
 namespace railval::acquisition {
@@ -126,6 +126,13 @@ double CsvTable::number(std::size_t row, std::size_t column) const {
     throw_input_error(where, fmt::format("expected a finite number, got {}", quote_text(field)));
   }
   return value;
+}
+
+std::string csv_field(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 }  // namespace railval::acquisition

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "railval/acquisition/atomic_output.hpp"
+#include "railval/acquisition/csv_table.hpp"
 #include "railval/acquisition/input_error.hpp"
 #include "railval/acquisition/input_files.hpp"
 #include "railval/acquisition/number_format.hpp"
@@ -96,14 +97,6 @@ std::string settings_text(const AssessmentResult& result) {
   return text.str();
 }
 
-// A CSV field: quoted (RFC 4180) when it holds a comma, quote or line break.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 }  // namespace
 
 std::vector<VehicleSummaryRow> vehicle_summary(const AssessmentResult& result) {
@@ -151,8 +144,8 @@ std::vector<VehicleSummaryRow> vehicle_summary(
 std::string vehicle_summary_csv(const AssessmentResult& result) {
   std::string out = "vehicle,position,index,value,limit,verdict\n";
   for (const VehicleSummaryRow& r : vehicle_summary(result)) {
-    out += fmt::format("{},{},{},{},{},{}\n", csv_field(r.vehicle), r.position, r.index,
-                       field(std::optional<double>(r.value)), field(r.limit), r.verdict);
+    out += fmt::format("{},{},{},{},{},{}\n", acquisition::csv_field(r.vehicle), r.position,
+                       r.index, field(std::optional<double>(r.value)), field(r.limit), r.verdict);
   }
   return out;
 }

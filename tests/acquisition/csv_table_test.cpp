@@ -9,6 +9,17 @@ namespace {
 
 using testing::expect_input_error;
 
+// A field written for CSV as RFC 4180 readers (spreadsheets, pandas) take
+// it: plain text as it is, a comma, quote or line break quoted with the
+// quotes doubled. (CsvTable itself reads only unquoted tables.)
+TEST(CsvField, QuotesOnlyWhatNeedsIt) {
+  EXPECT_EQ(csv_field("C70-loaded"), "C70-loaded");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(csv_field("two\nlines"), "\"two\nlines\"");
+  EXPECT_EQ(csv_field("cr\r"), "\"cr\r\"");
+}
+
 // Tests the documented reading rules: '#' lines before the header and blank
 // lines skipped, fields trimmed, numbers exact, lines numbered in the file.
 TEST(CsvTable, ReadsHeaderAndRowsSkippingCommentsAndBlankLines) {

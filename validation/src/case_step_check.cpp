@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "railval/acquisition/channel_names.hpp"
+#include "railval/acquisition/csv_table.hpp"
 #include "railval/acquisition/number_format.hpp"
 #include "railval/assessment/standard_profile.hpp"
 #include "railval/validation/vehicle_record.hpp"
@@ -17,8 +18,15 @@ namespace {
 
 namespace train = simulation::train;
 
-// TrainRunOptions::validate_timing's smallest step [s].
-constexpr double kSmallestStep = 1e-7;
+// Why the case's run options cannot run [0, end] at `step` ("" when they
+// can): the run's own timing rules (train_run.hpp: the smallest step, an
+// output interval a whole number of steps).
+std::string timing_refusal(const train::TrainRunOptions& options, double step, double end) {
+  train::TrainRunOptions o = options;
+  o.step = step;
+  o.duration = end;
+  return o.validate_timing();
+}
 
 // A row computed as k / rate may sit a rounding off a bound written in
 // decimal: a millionth of the output interval decides (rows are a whole
@@ -43,6 +51,13 @@ std::vector<std::size_t> assessed_columns(const simulation::PreparedCase& p, con
   for (const std::size_t c : all)
     if (!acquisition::is_acceleration_channel(header.channels[c].name)) kept.push_back(c);
   return kept;
+}
+
+// The window's assessed columns, a refused window (step_check_refusal)
+// thrown before anything is built on it.
+std::vector<std::size_t> checked_columns(const simulation::PreparedCase& p, const StepWindow& w) {
+  if (const std::string e = step_check_refusal(p, w); !e.empty()) throw std::invalid_argument(e);
+  return assessed_columns(p, w);
 }
 
 std::string run_failure(const train::TrainRunSummary& s) {
@@ -118,12 +133,8 @@ std::string step_check_refusal(const simulation::PreparedCase& p, const StepWind
   if (w.end_s - w.begin_s < o.output_interval * (1 - 1e-6))
     return fmt::format("expected a window of at least one output interval ({:g} s), got {:g} s",
                        o.output_interval, w.end_s - w.begin_s);
-  const double ratio = o.output_interval / o.step;
-  if (std::abs(ratio - std::round(ratio)) > 1e-6)
-    return fmt::format("the output interval {:g} s is not a whole number of steps of {:g} s",
-                       o.output_interval, o.step);
-  if (o.step / 2 < kSmallestStep)
-    return fmt::format("h/2 = {:g} s is below the smallest step {:g} s", o.step / 2, kSmallestStep);
+  if (const std::string e = timing_refusal(o, o.step / 2, w.end_s); !e.empty())
+    return fmt::format("at h/2 = {:g} s: {}", o.step / 2, e);
   return {};
 }
 
@@ -141,11 +152,14 @@ assessment::AssessOptions step_check_assess_options(const simulation::PreparedCa
 
 WindowAssessment::WindowAssessment(const simulation::PreparedCase& p, const StepWindow& w,
                                    const std::string& source_name)
-    : assessing_(select_channels(p.header(), assessed_columns(p, w)), step_check_assess_options(p),
-                 {}, source_name),
-      window_(w.begin_s, w.end_s, assessing_, assessed_columns(p, w), window_slack(p)) {
-  if (const std::string e = step_check_refusal(p, w); !e.empty()) throw std::invalid_argument(e);
-}
+    : WindowAssessment(p, w, source_name, checked_columns(p, w)) {}
+
+WindowAssessment::WindowAssessment(const simulation::PreparedCase& p, const StepWindow& w,
+                                   const std::string& source_name,
+                                   const std::vector<std::size_t>& columns)
+    : assessing_(select_channels(p.header(), columns), step_check_assess_options(p), {},
+                 source_name),
+      window_(w.begin_s, w.end_s, assessing_, columns, window_slack(p)) {}
 
 WindowFigures WindowAssessment::finish() {
   const assessment::AssessmentResult result = assessing_.finish();
@@ -170,13 +184,9 @@ StepRun run_case_window(const simulation::PreparedCase& p, const StepWindow& w, 
                         simulation::vehicle::Integrator integrator,
                         const train::RunProgress& progress) {
   if (const std::string e = step_check_refusal(p, w); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = timing_refusal(p.options(), step, w.end_s); !e.empty())
+    throw std::invalid_argument(fmt::format("a step check at {:g} s: {}", step, e));
   train::TrainRunOptions o = p.options();
-  const double ratio = o.output_interval / step;
-  if (!(step >= kSmallestStep) || std::abs(ratio - std::round(ratio)) > 1e-6)
-    throw std::invalid_argument(fmt::format(
-        "a step check at {:g} s: the output interval {:g} s must stay a whole number of steps "
-        "of at least {:g} s",
-        step, o.output_interval, kSmallestStep));
   o.step = step;
   o.duration = w.end_s;
   o.integrator = integrator;
@@ -272,8 +282,8 @@ CaseStepCheck judge_step_figures(double step, const StepWindow& window, double t
       "{} % from {} to {} (largest: {} {})", percent_text(c.largest_change), step_text(step),
       step_text(h2), row_name(big), values_text({big.at_step, big.at_half_step}));
   if (!at_quarter) {
-    c.verdict = fmt::format("not converged at {}: {} over {}; h/4 = {} is below the smallest step",
-                            step_text(h2), first, over, step_text(h4));
+    c.verdict = fmt::format("not converged at {}: {} over {}; h/4 = {} cannot run", step_text(h2),
+                            first, over, step_text(h4));
     return c;
   }
   c.largest_half_to_quarter = largest_of(c.rows, &IndexChange::change_half_to_quarter);
@@ -341,7 +351,8 @@ CaseStepCheck check_case_step(const simulation::PreparedCase& p, const StepWindo
   const StepRun half = run(h / 2);
   if (!half.summary.ok()) return done(refused_run(base, h / 2, half.summary));
   CaseStepCheck c = judge_step_figures(h, window, tolerance, *at_step, half.figures, nullptr);
-  if (c.converged || !c.largest || h / 4 < kSmallestStep) return done(std::move(c));
+  if (c.converged || !c.largest || !timing_refusal(p.options(), h / 4, window.end_s).empty())
+    return done(std::move(c));  // nothing more to learn, or h/4 cannot run
   const StepRun quarter = run(h / 4);
   if (!quarter.summary.ok()) return done(refused_run(base, h / 4, quarter.summary));
   return done(judge_step_figures(h, window, tolerance, *at_step, half.figures, &quarter.figures));
@@ -354,16 +365,11 @@ std::string step_check_csv(const CaseStepCheck& check) {
   const auto number = [](double v) {
     return std::isnan(v) ? std::string() : acquisition::format_double(v);
   };
-  const auto vehicle = [](const std::string& name) {
-    if (name.find_first_of(",\"\n") == std::string::npos) return name;
-    std::string q = "\"";
-    for (const char ch : name) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return q + "\"";
-  };
   for (const IndexChange& r : check.rows)
-    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.position, vehicle(r.vehicle), r.index,
-                       r.unit, number(r.at_step), number(r.at_half_step), number(r.at_quarter_step),
-                       number(100 * r.change), number(100 * r.change_half_to_quarter));
+    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.position,
+                       acquisition::csv_field(r.vehicle), r.index, r.unit, number(r.at_step),
+                       number(r.at_half_step), number(r.at_quarter_step), number(100 * r.change),
+                       number(100 * r.change_half_to_quarter));
   return out;
 }
 

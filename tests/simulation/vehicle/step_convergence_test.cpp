@@ -119,6 +119,21 @@ TEST(StepVerdict, ConvergedUseHalfOrNotConverged) {
       << c.verdict;
 }
 
+// A living cycle is at least the alive amplitude and comes back through its
+// band: W1 drifting 2 mm with no upward passage in the last second is not
+// a cycle, nor is a run that left its contact table.
+TEST(CycleAlive, ADriftOrADivergedRunIsNoCycle) {
+  CycleResponse r;
+  r.amplitude = 2e-3;
+  r.passages = 0;
+  EXPECT_FALSE(r.alive(1e-3));
+  r.passages = 1;
+  EXPECT_TRUE(r.alive(1e-3));
+  EXPECT_FALSE(r.alive(3e-3));
+  r.diverged = true;
+  EXPECT_FALSE(r.alive(1e-3));
+}
+
 class StepConvergence : public ::testing::TestWithParam<StudyVehicle> {};
 class StepConvergenceAtDefault : public ::testing::TestWithParam<StudyVehicle> {};
 

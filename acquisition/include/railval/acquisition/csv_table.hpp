@@ -54,4 +54,8 @@ class CsvTable {
   std::vector<std::int64_t> lines_;
 };
 
+// A text as one CSV field for writing: quoted (RFC 4180, quotes doubled)
+// when it holds a comma, quote or line break, else as it is.
+std::string csv_field(std::string_view text);
+
 }  // namespace railval::acquisition

@@ -47,8 +47,8 @@ struct StepWindow {
 
 // Why a check of this case over this window cannot run ("" when it can):
 // a window outside [0, duration] or holding less than one output
-// interval, an output interval that is not a whole number of steps, h/2
-// below the simulator's smallest step (1e-7 s).
+// interval, h/2 refused by the run's own timing rules (train_run.hpp:
+// the smallest step 1e-7 s, an output interval a whole number of steps).
 std::string step_check_refusal(const simulation::PreparedCase& prepared, const StepWindow& window);
 
 // The options the check assesses with: the built-in default profile
@@ -79,6 +79,8 @@ class WindowAssessment {
   WindowFigures finish();
 
  private:
+  WindowAssessment(const simulation::PreparedCase& prepared, const StepWindow& window,
+                   const std::string& source_name, const std::vector<std::size_t>& columns);
   assessment::AssessingWriter assessing_;
   WindowWriter window_;
 };
